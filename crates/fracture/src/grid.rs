@@ -6,12 +6,17 @@
 //!
 //! # Memory
 //!
-//! Cells live in 16 × 16-cell tiles (1 KiB each, as 4 × 4-cell blocks of one cache line) allocated on first touch from a pool, found
-//! through a flat directory of `u32` tile slots (4 bytes per tile, allocated zeroed so the
-//! operating system maps its pages lazily). Memory therefore grows with the length of crack
-//! drawn, not with the grid's area: an 8192² grid costs a 256 KiB directory plus the tiles the
-//! cracks touch, never the 256 MiB of a dense `u32` array. The pool and the directory are kept
-//! between runs by [`Fracturer`](crate::Fracturer), and a reset clears only the tiles in use.
+//! Cells are stored in 4 × 4-cell blocks of one 64-byte cache line each, so a crack walking in
+//! any direction stays in one line for several cells. A flat directory of 16 × 16-cell tiles
+//! (4 bytes per tile, in groups of 4 × 4 tiles per line, allocated zeroed so the operating
+//! system maps its pages lazily) points to each touched tile's block table (64 bytes), which
+//! points to each touched block's line. Tables and lines are appended to two pools in the order
+//! the cracks reach them, so memory grows with the length of crack drawn, not with the grid's
+//! area, and what a pattern touches is contiguous: an 8192² grid costs a 1 MiB directory
+//! (mostly never mapped) plus about one line per four to five cells of crack, never the
+//! 256 MiB of a dense `u32` array. The pools and the directory are kept between runs by
+//! [`Fracturer`](crate::Fracturer); a reset clears exactly the directory entries in use and
+//! empties the pools.
 //!
 //! # Walking
 //!
@@ -128,15 +133,22 @@ pub(crate) struct Tracer {
     tie: f64,
     /// Pool index of the tip's cell.
     pub(crate) cell: usize,
+    /// Block table of the tip cell's tile.
+    pub(crate) table: u32,
 }
 
-/// One step of a [`Tracer`]: the cells entered at distance `at` (the second only at corners).
+/// The cells one step of a [`Tracer`] entered, as pool indices (marking is the caller's).
 #[derive(Debug, Clone, Copy)]
-pub(crate) enum Step {
-    /// Into one cell.
-    One(i32, i32),
-    /// Through a corner: two side cells, then the diagonal one.
-    Corner([(i32, i32); 3]),
+pub(crate) enum Entered {
+    /// One cell.
+    One(usize),
+    /// Through a corner: the two side cells, then the diagonal one (the new tip cell); `None`
+    /// for a side cell outside the grid, `usize::MAX` for a diagonal cell outside it (the walk
+    /// ends after the side cells).
+    Corner([Option<usize>; 2], usize),
+    /// The next cell is outside the grid: the walk is over (cells only move away from the grid
+    /// from there, so nothing later is inside).
+    Outside,
 }
 
 impl Tracer {
@@ -159,6 +171,7 @@ impl Tracer {
             tdy,
             tie: TRACER_TIE_CELLS * cell,
             cell: usize::MAX,
+            table: 0,
         }
     }
 
@@ -172,43 +185,96 @@ impl Tracer {
         }
     }
 
-    /// Moves into the next cell(s).
+    /// Moves into the next cell(s), looking their pool indices up in `grid` (allocating on
+    /// first touch). Within a 4 × 4 block the index of the new tip cell follows from the old
+    /// one, so most steps touch no directory or table at all.
     #[inline(always)]
-    pub(crate) fn step(&mut self) -> Step {
+    pub(crate) fn enter_next(&mut self, frame: &Frame, grid: &mut Grid) -> Entered {
         if (self.tmx - self.tmy).abs() <= self.tie {
             let side = [(self.cx + self.sx, self.cy), (self.cx, self.cy + self.sy)];
             self.cx += self.sx;
             self.cy += self.sy;
             self.tmx += self.tdx;
             self.tmy += self.tdy;
-            Step::Corner([side[0], side[1], (self.cx, self.cy)])
+            let side = side.map(|(x, y)| frame.inside(x, y).then(|| grid.cell_index(x, y)));
+            if !frame.inside(self.cx, self.cy) {
+                return match side {
+                    [None, None] => Entered::Outside,
+                    // The side cells still count; the walk ends after them (the tip cell stays
+                    // the last one inside).
+                    _ => Entered::Corner(side, usize::MAX),
+                };
+            }
+            (self.table, self.cell) = grid.locate(self.cx, self.cy);
+            Entered::Corner(side, self.cell)
         } else if self.tmx < self.tmy {
+            let old = self.cx;
             self.cx += self.sx;
             self.tmx += self.tdx;
-            Step::One(self.cx, self.cy)
+            if !frame.inside(self.cx, self.cy) {
+                return Entered::Outside;
+            }
+            let moved = old ^ self.cx;
+            if moved & !3 == 0 {
+                self.cell = self.cell.wrapping_add_signed(self.sx as isize);
+            } else if moved & !TILE_MASK == 0 {
+                self.cell = grid.index_in(self.table, self.cx, self.cy);
+            } else {
+                (self.table, self.cell) = grid.locate(self.cx, self.cy);
+            }
+            Entered::One(self.cell)
         } else {
+            let old = self.cy;
             self.cy += self.sy;
             self.tmy += self.tdy;
-            Step::One(self.cx, self.cy)
+            if !frame.inside(self.cx, self.cy) {
+                return Entered::Outside;
+            }
+            let moved = old ^ self.cy;
+            if moved & !3 == 0 {
+                self.cell = self.cell.wrapping_add_signed(4 * self.sy as isize);
+            } else if moved & !TILE_MASK == 0 {
+                self.cell = grid.index_in(self.table, self.cx, self.cy);
+            } else {
+                (self.table, self.cell) = grid.locate(self.cx, self.cy);
+            }
+            Entered::One(self.cell)
         }
     }
 }
 
 /// The sparse tiled grid of edge ids.
+///
+/// Two levels of indirection, both allocated on first touch in a run: a flat directory of
+/// 16 × 16-cell tiles points to a tile's *block table* (16 `u32`, one per 4 × 4-cell block),
+/// which points to the block's *line* (16 cells, one 64-byte cache line). Lines and tables are
+/// appended to their pools in the order the cracks reach them, so the memory a pattern touches
+/// is contiguous and proportional to the crack length (a few MiB even on an 8192² grid), which
+/// keeps it in the cache and the TLB.
 #[derive(Debug, Default)]
 pub(crate) struct Grid {
     frame: Option<Frame>,
-    tiles_x: i32,
-    /// Tile slot + 1 per tile, 0 where none is allocated.
+    /// Groups of 4 × 4 tiles along x.
+    groups_x: i32,
+    /// One entry per tile: block-table index + 1, 0 where untouched. Stored as groups of
+    /// 4 × 4 tiles, one 64-byte line each, so a crack crossing tiles stays in one line of the
+    /// directory for several of them.
     directory: Vec<u32>,
-    /// Tile pool: slot `s` owns `cells[s * TILE_CELLS..][..TILE_CELLS]`.
+    /// The directory entry of each block table, to reset exactly the entries in use.
+    table_tiles: Vec<u32>,
+    /// Block tables, 16 per tile in use: line index + 1 per block, 0 where none.
+    tables: Vec<u32>,
+    /// Cell lines, 16 cells (4 × 4) per block in use: edge id + 1, 0 = empty, or a tagged
+    /// overflow-list index.
     cells: Vec<u32>,
-    used: usize,
-    /// Directory entries in use, to reset them without sweeping the directory.
-    touched: Vec<u32>,
     /// Overflow chunks: three edge ids + 1 (0 = free) and the next chunk + 1 (0 = end).
     chunks: Vec<[u32; 4]>,
 }
+
+/// Cells in a 4 × 4 block (one line).
+const LINE: usize = 16;
+/// Blocks in a tile.
+const BLOCKS: usize = (TILE_CELLS) / LINE;
 
 /// What a grid costs in memory.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -231,20 +297,21 @@ impl Grid {
         let ny = (math::ceil(size.y / cell) as i32).max(1) + 2;
         let tiles_x = (nx + TILE - 1) >> TILE_SHIFT;
         let tiles_y = (ny + TILE - 1) >> TILE_SHIFT;
-        let n_tiles = (tiles_x * tiles_y) as usize;
-        if self.directory.len() == n_tiles {
-            for &t in &self.touched {
+        let (groups_x, groups_y) = ((tiles_x + 3) >> 2, (tiles_y + 3) >> 2);
+        let n_entries = (groups_x * groups_y * 16) as usize;
+        if self.directory.len() == n_entries {
+            for &t in &self.table_tiles {
                 self.directory[t as usize] = 0;
             }
         } else {
             // Zeroed allocation: pages the cracks never reach are never touched.
-            self.directory = alloc::vec![0; n_tiles];
+            self.directory = alloc::vec![0; n_entries];
         }
-        self.touched.clear();
-        self.cells[..self.used * TILE_CELLS].fill(0);
-        self.used = 0;
+        self.table_tiles.clear();
+        self.tables.clear();
+        self.cells.clear();
         self.chunks.clear();
-        self.tiles_x = tiles_x;
+        self.groups_x = groups_x;
         self.frame = Some(Frame {
             origin: lo - DVec2::splat(cell),
             inv_cell: 1.0 / cell,
@@ -265,36 +332,67 @@ impl Grid {
         let f = self.frame();
         GridMemory {
             cells: (f.nx as u32, f.ny as u32),
-            tiles: self.used,
-            bytes: self.directory.len() * 4 + self.used * TILE_CELLS * 4 + self.chunks.len() * 16,
+            tiles: self.tables.len() / BLOCKS,
+            bytes: self.directory.len() * 4
+                + self.table_tiles.len() * 4
+                + self.tables.len() * 4
+                + self.cells.len() * 4
+                + self.chunks.len() * 16,
         }
     }
 
-    /// The pool index of cell `(cx, cy)`, allocating its tile on first touch. Stays valid
-    /// until the next [`reset`](Self::reset).
+    /// The pool index of cell `(cx, cy)`, allocating its tile's block table and its block's
+    /// line on first touch. Stays valid until the next [`reset`](Self::reset).
     #[inline(always)]
     pub(crate) fn cell_index(&mut self, cx: i32, cy: i32) -> usize {
-        let t = ((cy >> TILE_SHIFT) * self.tiles_x + (cx >> TILE_SHIFT)) as usize;
-        let mut slot = self.directory[t] as usize;
-        if slot == 0 {
-            slot = self.allocate(t);
-        }
-        // Inside a tile, cells are grouped in 4 × 4 blocks of one 64-byte cache line each, so a
-        // crack walking in any direction stays in one line for several cells.
+        self.locate(cx, cy).1
+    }
+
+    /// The block table of the tile of cell `(cx, cy)` and the cell's pool index (allocating
+    /// both on first touch).
+    #[inline(always)]
+    pub(crate) fn locate(&mut self, cx: i32, cy: i32) -> (u32, usize) {
+        let (tx, ty) = (cx >> TILE_SHIFT, cy >> TILE_SHIFT);
+        let t =
+            ((((ty >> 2) * self.groups_x + (tx >> 2)) << 4) | ((ty & 3) << 2) | (tx & 3)) as usize;
+        let d = self.directory[t];
+        let table = if d != 0 {
+            d - 1
+        } else {
+            self.allocate_table(t)
+        };
+        (table, self.index_in(table, cx, cy))
+    }
+
+    /// The pool index of cell `(cx, cy)` of the tile whose block table is `table` (allocating
+    /// the cell's line on first touch).
+    #[inline(always)]
+    pub(crate) fn index_in(&mut self, table: u32, cx: i32, cy: i32) -> usize {
         let (lx, ly) = (cx & TILE_MASK, cy & TILE_MASK);
-        let block = ((ly >> 2) << (TILE_SHIFT - 2)) | (lx >> 2);
-        (slot - 1) * TILE_CELLS + ((block << 4) | ((ly & 3) << 2) | (lx & 3)) as usize
+        let block = (((ly >> 2) << (TILE_SHIFT - 2)) | (lx >> 2)) as usize;
+        let entry = table as usize * BLOCKS + block;
+        let mut line = self.tables[entry] as usize;
+        if line == 0 {
+            line = self.allocate_line();
+            self.tables[entry] = line as u32;
+        }
+        (line - 1) * LINE + (((ly & 3) << 2) | (lx & 3)) as usize
     }
 
     #[cold]
-    fn allocate(&mut self, t: usize) -> usize {
-        if self.cells.len() < (self.used + 1) * TILE_CELLS {
-            self.cells.resize((self.used + 1) * TILE_CELLS, 0);
-        }
-        self.used += 1;
-        self.directory[t] = self.used as u32;
-        self.touched.push(t as u32);
-        self.used
+    #[inline(never)]
+    fn allocate_table(&mut self, t: usize) -> u32 {
+        let table = (self.tables.len() / BLOCKS) as u32;
+        self.tables.extend_from_slice(&[0; BLOCKS]);
+        self.directory[t] = table + 1;
+        self.table_tiles.push(t as u32);
+        table
+    }
+
+    #[inline(always)]
+    fn allocate_line(&mut self) -> usize {
+        self.cells.extend_from_slice(&[0; LINE]);
+        self.cells.len() / LINE
     }
 
     /// Marks cell `(cx, cy)` as crossed by edge `id` and returns what it held before:

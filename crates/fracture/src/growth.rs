@@ -45,7 +45,7 @@ use alloc::vec::Vec;
 use glam::DVec2;
 
 use crate::geom::{cross, rotate, unit_at};
-use crate::grid::{Grid, GridMemory, Occupants, Step, Tracer};
+use crate::grid::{Entered, Grid, GridMemory, Occupants, Tracer};
 use crate::outline::Outline;
 use crate::params::{ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG};
 use crate::rng::PatternRng;
@@ -115,11 +115,9 @@ pub(crate) struct Edge {
     pub(crate) b: DVec2,
     dir: DVec2,
     pub(crate) len: f64,
-    base: f64,
     pub(crate) start_v: u32,
     pub(crate) end_v: u32,
     parent: u32,
-    sibling: u32,
     tree: u32,
     born: u32,
     ended_round: u32,
@@ -134,12 +132,29 @@ pub(crate) struct Split {
     pub(crate) v: u32,
 }
 
+/// A propagating crack tip: the edge it is growing now, and that edge's growth state, kept
+/// together (and apart from the finished edges) so a round walks compact memory.
 #[derive(Debug, Clone, Copy)]
 struct Branch {
     edge: u32,
     tree: u32,
     alive: bool,
     fresh: bool,
+    grow: Growth,
+}
+
+/// The growth state of one edge.
+#[derive(Debug, Clone, Copy)]
+struct Growth {
+    a: DVec2,
+    dir: DVec2,
+    /// Length so far, metres.
+    len: f64,
+    /// Length at the start of the current round.
+    base: f64,
+    parent: u32,
+    sibling: u32,
+    tracer: Tracer,
 }
 
 /// A grown crack pattern: the crack edges in an outline, ready for [`CrackPattern::fragments`].
@@ -182,7 +197,6 @@ pub struct Fracturer {
 struct Run<'a> {
     grid: &'a mut Grid,
     edges: Vec<Edge>,
-    tracers: Vec<Tracer>,
     vertices: Vec<DVec2>,
     vertex_rounds: Vec<u32>,
     splits: Vec<Split>,
@@ -222,7 +236,6 @@ impl Fracturer {
         let mut run = Run {
             grid: &mut self.grid,
             edges: Vec::new(),
-            tracers: Vec::new(),
             vertices: Vec::new(),
             vertex_rounds: Vec::new(),
             splits: Vec::new(),
@@ -238,17 +251,14 @@ impl Fracturer {
             run.vertices.push(p);
             run.vertex_rounds.push(0);
             let len = (q - p).length();
-            run.tracers.push(Tracer::default());
             run.edges.push(Edge {
                 a: p,
                 b: q,
                 dir: (q - p) / len,
                 len,
-                base: len,
                 start_v: i as u32,
                 end_v: ((i + 1) % n_out) as u32,
                 parent: NONE,
-                sibling: NONE,
                 tree: NONE,
                 born: 0,
                 ended_round: 0,
@@ -278,15 +288,18 @@ impl Fracturer {
             let d = unit_at(angle);
             let v = run.vertex(o);
             let e1 = run.edges.len() as u32;
-            run.push_edge(o, d, v, NONE, e1 + 1, t as u32);
-            run.push_edge(o, -d, v, NONE, e1, t as u32);
+            let g = [
+                run.push_edge(o, d, v, NONE, e1 + 1, t as u32),
+                run.push_edge(o, -d, v, NONE, e1, t as u32),
+            ];
             let b1 = branches.len() as u32;
-            for k in 0..2 {
+            for (k, grow) in (0..2).zip(g) {
                 branches.push(Branch {
                     edge: e1 + k,
                     tree: t as u32,
                     alive: true,
                     fresh: false,
+                    grow,
                 });
                 alive.push(b1 + k);
             }
@@ -344,7 +357,7 @@ impl Fracturer {
                         e.ended = Some(CrackEnd::Extended);
                         e.ended_round = run.round;
                         br.edge = run.edges.len() as u32;
-                        run.push_edge(tip, dir, v, old, NONE, tree);
+                        br.grow = run.push_edge(tip, dir, v, old, NONE, tree);
                     }
                 }
             }
@@ -395,15 +408,18 @@ impl Fracturer {
                 e.ended = Some(CrackEnd::Forked);
                 e.ended_round = run.round;
                 let c1 = run.edges.len() as u32;
-                run.push_edge(tip, rotate(dir, 0.5 * angle), v, old, c1 + 1, tree);
-                run.push_edge(tip, rotate(dir, -0.5 * angle), v, old, c1, tree);
+                let g = [
+                    run.push_edge(tip, rotate(dir, 0.5 * angle), v, old, c1 + 1, tree),
+                    run.push_edge(tip, rotate(dir, -0.5 * angle), v, old, c1, tree),
+                ];
                 let b1 = branches.len() as u32;
-                for k in 0..2 {
+                for (k, grow) in (0..2).zip(g) {
                     branches.push(Branch {
                         edge: c1 + k,
                         tree: t as u32,
                         alive: true,
                         fresh: true,
+                        grow,
                     });
                     alive.push(b1 + k);
                 }
@@ -484,6 +500,7 @@ impl Run<'_> {
         (self.vertices.len() - 1) as u32
     }
 
+    /// Starts a new edge at `a` in direction `dir`; returns its growth state.
     fn push_edge(
         &mut self,
         a: DVec2,
@@ -492,35 +509,41 @@ impl Run<'_> {
         parent: u32,
         sibling: u32,
         tree: u32,
-    ) {
+    ) -> Growth {
         let id = self.edges.len() as u32;
         let frame = self.grid.frame();
-        let mut tr = Tracer::new(&frame, a, dir);
-        tr.cell = self.grid.cell_index(tr.cx, tr.cy);
-        self.grid.mark_at(tr.cell, id);
-        self.tracers.push(tr);
+        let mut tracer = Tracer::new(&frame, a, dir);
+        (tracer.table, tracer.cell) = self.grid.locate(tracer.cx, tracer.cy);
+        self.grid.mark_at(tracer.cell, id);
         self.edges.push(Edge {
             a,
             b: a,
             dir,
             len: 0.0,
-            base: 0.0,
             start_v,
             end_v: NONE,
             parent,
-            sibling,
             tree,
             born: self.round,
             ended_round: 0,
             ended: None,
         });
+        Growth {
+            a,
+            dir,
+            len: 0.0,
+            base: 0.0,
+            parent,
+            sibling,
+            tracer,
+        }
     }
 
     /// Grows every live branch in `alive` by `amount` metres in `slices` interleaved slices.
     fn grow_round(&mut self, branches: &mut [Branch], alive: &[u32], amount: f64, slices: f64) {
         for &b in alive {
-            let e = &mut self.edges[branches[b as usize].edge as usize];
-            e.base = e.len;
+            let g = &mut branches[b as usize].grow;
+            g.base = g.len;
         }
         let n = slices as u32;
         for k in 1..=n {
@@ -530,47 +553,44 @@ impl Run<'_> {
                 if !br.alive {
                     continue;
                 }
-                let target = self.edges[br.edge as usize].base + amount * frac;
-                if !self.advance(br.edge, target) {
+                let target = br.grow.base + amount * frac;
+                if let Some(hit) = self.advance(&mut br.grow, br.edge, target) {
                     br.alive = false;
+                    self.terminate(br.edge, hit);
                 }
             }
         }
     }
 
-    /// Grows edge `id` to length `target`; returns `false` when it hit something and stopped.
+    /// Grows edge `id` (growth state `g`) to length `target`; returns the hit when it ran
+    /// into another edge before that (the caller ends it there).
     ///
     /// The edge's [`Tracer`] continues its cell walk: first the occupants of the tip's cell are
     /// tested again (another edge may have arrived there since), then every cell entered up to
     /// `target` is marked and its occupants tested. The nearest hit wins; the walk stops once
     /// the next cell starts beyond it.
     #[inline]
-    fn advance(&mut self, id: u32, target: f64) -> bool {
-        let e = self.edges[id as usize];
-        let p0 = e.b;
-        let p1 = e.a + e.dir * target;
-        let span = target - e.len;
-        let mut tr = self.tracers[id as usize];
+    fn advance(&mut self, g: &mut Growth, id: u32, target: f64) -> Option<Hit> {
+        let me = Mover {
+            id,
+            a: g.a,
+            parent: g.parent,
+            sibling: g.sibling,
+            p0: g.a + g.dir * g.len,
+            p1: g.a + g.dir * target,
+            snap: self.snap,
+        };
+        let len = g.len;
+        let span = target - len;
+        let tr = &mut g.tracer;
         let grid = &mut *self.grid;
-        let edges = &self.edges;
-        let snap = self.snap;
+        let edges = &self.edges[..];
         let mut best: Option<Hit> = None;
         let mut last = NONE;
-        let mut check = |occ: Occupants, grid: &Grid, best: &mut Option<Hit>| match occ {
-            Occupants::None => {}
-            Occupants::One(c) => {
-                if c != last {
-                    last = c;
-                    test(edges, &e, id, c, p0, p1, snap, best);
-                }
-            }
-            Occupants::Many(list) => grid.for_each_in(list, |c| {
-                if c != id {
-                    test(edges, &e, id, c, p0, p1, snap, best);
-                }
-            }),
-        };
-        check(grid.peek(tr.cell, id), grid, &mut best);
+        let occ = grid.peek(tr.cell, id);
+        if !matches!(occ, Occupants::None) {
+            me.check(occ, grid, edges, &mut last, &mut best);
+        }
         let frame = grid.frame();
         loop {
             let at = tr.next_at();
@@ -578,47 +598,38 @@ impl Run<'_> {
                 break;
             }
             if let Some(h) = best {
-                if (at - e.len) > h.t * span {
+                if (at - len) > h.t * span {
                     break;
                 }
             }
-            match tr.step() {
-                Step::One(cx, cy) => {
-                    if !frame.inside(cx, cy) {
+            match tr.enter_next(&frame, grid) {
+                Entered::One(i) => {
+                    let occ = grid.mark_at(i, id);
+                    if !matches!(occ, Occupants::None) {
+                        me.check(occ, grid, edges, &mut last, &mut best);
+                    }
+                }
+                Entered::Corner(side, diagonal) => {
+                    for i in side.into_iter().flatten() {
+                        let occ = grid.mark_at(i, id);
+                        me.check(occ, grid, edges, &mut last, &mut best);
+                    }
+                    if diagonal == usize::MAX {
                         break;
                     }
-                    tr.cell = grid.cell_index(cx, cy);
-                    let occ = grid.mark_at(tr.cell, id);
-                    check(occ, grid, &mut best);
+                    let occ = grid.mark_at(diagonal, id);
+                    me.check(occ, grid, edges, &mut last, &mut best);
                 }
-                Step::Corner(cells) => {
-                    for (k, (cx, cy)) in cells.into_iter().enumerate() {
-                        if !frame.inside(cx, cy) {
-                            continue;
-                        }
-                        let i = grid.cell_index(cx, cy);
-                        if k == 2 {
-                            tr.cell = i;
-                        }
-                        let occ = grid.mark_at(i, id);
-                        check(occ, grid, &mut best);
-                    }
-                }
+                Entered::Outside => break,
             }
         }
-        self.tracers[id as usize] = tr;
-        match best {
-            None => {
-                let e = &mut self.edges[id as usize];
-                e.b = p1;
-                e.len = target;
-                true
-            }
-            Some(h) => {
-                self.terminate(id, h);
-                false
-            }
+        if best.is_none() {
+            g.len = target;
+            let e = &mut self.edges[id as usize];
+            e.b = me.p1;
+            e.len = target;
         }
+        best
     }
 
     /// Ends edge `id` on the edge of hit `h`, sharing one vertex with it.
@@ -655,34 +666,60 @@ impl Run<'_> {
     }
 }
 
-/// Tests the slice `[p0, p1]` of edge `id` (record `e`) against candidate `c`; keeps the
-/// nearest hit in `best`.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn test(
-    edges: &[Edge],
-    e: &Edge,
+/// The slice `[p0, p1]` that edge `id` (starting at `a`) grows by in one call of `advance`.
+#[derive(Debug, Clone, Copy)]
+struct Mover {
     id: u32,
-    c: u32,
+    a: DVec2,
+    parent: u32,
+    sibling: u32,
     p0: DVec2,
     p1: DVec2,
     snap: f64,
-    best: &mut Option<Hit>,
-) {
-    if c == id || c == e.parent || c == e.sibling {
-        return;
+}
+
+impl Mover {
+    /// Tests the occupants of a cell the slice entered (skipping a repeat of the last single
+    /// occupant); keeps the nearest hit in `best`.
+    #[inline]
+    fn check(
+        &self,
+        occ: Occupants,
+        grid: &Grid,
+        edges: &[Edge],
+        last: &mut u32,
+        best: &mut Option<Hit>,
+    ) {
+        match occ {
+            Occupants::None => {}
+            Occupants::One(c) => {
+                if c != *last {
+                    *last = c;
+                    self.test(edges, c, best);
+                }
+            }
+            Occupants::Many(list) => grid.for_each_in(list, |c| self.test(edges, c, best)),
+        }
     }
-    let ce = &edges[c as usize];
-    let Some((t, s)) = intersect(p0, p1, ce.a, ce.b) else {
-        return;
-    };
-    // A touch at this edge's own start vertex is where it was born, not a collision.
-    let at = p0 + (p1 - p0) * t;
-    if (at - e.a).length_squared() <= snap * snap {
-        return;
-    }
-    if best.is_none_or(|b| t < b.t) {
-        *best = Some(Hit { t, s, edge: c });
+
+    /// Tests the slice against candidate edge `c`; keeps the nearest hit in `best`.
+    #[inline]
+    fn test(&self, edges: &[Edge], c: u32, best: &mut Option<Hit>) {
+        if c == self.id || c == self.parent || c == self.sibling {
+            return;
+        }
+        let ce = &edges[c as usize];
+        let Some((t, s)) = intersect(self.p0, self.p1, ce.a, ce.b) else {
+            return;
+        };
+        // A touch at this edge's own start vertex is where it was born, not a collision.
+        let at = self.p0 + (self.p1 - self.p0) * t;
+        if (at - self.a).length_squared() <= self.snap * self.snap {
+            return;
+        }
+        if best.is_none_or(|b| t < b.t) {
+            *best = Some(Hit { t, s, edge: c });
+        }
     }
 }
 

@@ -12,7 +12,7 @@ use alloc::vec::Vec;
 use core::fmt;
 
 use glam::DVec2;
-use spade::handles::FixedFaceHandle;
+use spade::handles::{FixedFaceHandle, FixedVertexHandle};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
 use crate::Fragment;
@@ -26,6 +26,8 @@ pub enum TriangulationError {
     InvalidVertex,
     /// Two vertices coincide, so triangle indices could not match the polygon's.
     DuplicateVertex,
+    /// Two sides cross (or overlap): the polygon is not simple.
+    SelfIntersecting,
 }
 
 impl fmt::Display for TriangulationError {
@@ -38,6 +40,7 @@ impl fmt::Display for TriangulationError {
             Self::DuplicateVertex => {
                 f.write_str("polygon repeats a vertex: expected a simple polygon")
             }
+            Self::SelfIntersecting => f.write_str("polygon sides cross: expected a simple polygon"),
         }
     }
 }
@@ -47,62 +50,141 @@ impl core::error::Error for TriangulationError {}
 /// Triangulates a simple counter-clockwise polygon: counter-clockwise triangles of indices into
 /// `polygon`, covering exactly its interior.
 ///
+/// Allocates a fresh triangulation per call; to triangulate many polygons, keep one
+/// [`Triangulator`] and call [`Triangulator::triangulate_into`], which reuses its buffers.
+///
 /// # Errors
 ///
-/// [`TriangulationError`] for fewer than three vertices, non-finite or repeated vertices.
+/// [`TriangulationError`] for fewer than three vertices, non-finite or repeated vertices, or
+/// sides that cross.
 pub fn triangulate(polygon: &[DVec2]) -> Result<Vec<[u32; 3]>, TriangulationError> {
-    let n = polygon.len();
-    if n < 3 {
-        return Err(TriangulationError::TooFewVertices(n));
+    let mut out = Vec::with_capacity(polygon.len().saturating_sub(2));
+    Triangulator::new().triangulate_into(polygon, &mut out)?;
+    Ok(out)
+}
+
+/// A reusable polygon triangulator: one spade constrained Delaunay triangulation and the
+/// scratch buffers of the inside classification, cleared (not freed) between polygons.
+///
+/// The vertices are inserted in polygon order (so vertex handle `i` is polygon vertex `i`),
+/// then every side is added as a constraint edge; a side that would cross an earlier one is an
+/// error, not a panic.
+///
+/// ```
+/// use fracture::triangulate::Triangulator;
+/// use glam::DVec2;
+///
+/// let square = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y];
+/// let mut t = Triangulator::new();
+/// let mut triangles = Vec::new();
+/// t.triangulate_into(&square, &mut triangles).unwrap();
+/// assert_eq!(triangles.len(), 2);
+/// ```
+#[derive(Default)]
+pub struct Triangulator {
+    cdt: ConstrainedDelaunayTriangulation<Point2<f64>>,
+    inside: Vec<bool>,
+    stack: Vec<FixedFaceHandle<spade::handles::InnerTag>>,
+}
+
+impl fmt::Debug for Triangulator {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Triangulator").finish_non_exhaustive()
     }
-    if n == 3 {
+}
+
+impl Triangulator {
+    /// An empty triangulator.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Appends to `out` the counter-clockwise triangles (indices into `polygon`) that cover
+    /// exactly the interior of the simple counter-clockwise `polygon`. On error `out` is left
+    /// as it was.
+    ///
+    /// # Errors
+    ///
+    /// [`TriangulationError`] for fewer than three vertices, non-finite or repeated vertices,
+    /// or sides that cross.
+    pub fn triangulate_into(
+        &mut self,
+        polygon: &[DVec2],
+        out: &mut Vec<[u32; 3]>,
+    ) -> Result<(), TriangulationError> {
+        let n = polygon.len();
+        if n < 3 {
+            return Err(TriangulationError::TooFewVertices(n));
+        }
         if !polygon.iter().all(|p| p.is_finite()) {
             return Err(TriangulationError::InvalidVertex);
         }
-        return Ok(alloc::vec![[0, 1, 2]]);
-    }
-    let vertices: Vec<Point2<f64>> = polygon.iter().map(|p| Point2::new(p.x, p.y)).collect();
-    let edges: Vec<[usize; 2]> = (0..n).map(|i| [i, (i + 1) % n]).collect();
-    let cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::bulk_load_cdt(vertices, edges)
-        .map_err(|_| TriangulationError::InvalidVertex)?;
-    if cdt.num_vertices() != n {
-        return Err(TriangulationError::DuplicateVertex);
-    }
-    let mut inside = alloc::vec![false; cdt.num_all_faces()];
-    let mut stack: Vec<FixedFaceHandle<spade::handles::InnerTag>> = Vec::new();
-    for face in cdt.inner_faces() {
-        for e in face.adjacent_edges() {
-            let (u, v) = (e.from().fix().index(), e.to().fix().index());
-            if v == (u + 1) % n && cdt.is_constraint_edge(e.as_undirected().fix()) {
-                if !inside[face.fix().index()] {
-                    inside[face.fix().index()] = true;
-                    stack.push(face.fix());
-                }
-                break;
+        if n == 3 {
+            if polygon[0] == polygon[1] || polygon[1] == polygon[2] || polygon[0] == polygon[2] {
+                return Err(TriangulationError::DuplicateVertex);
             }
+            out.push([0, 1, 2]);
+            return Ok(());
         }
-    }
-    while let Some(f) = stack.pop() {
-        for e in cdt.face(f).adjacent_edges() {
-            if cdt.is_constraint_edge(e.as_undirected().fix()) {
+        let cdt = &mut self.cdt;
+        cdt.clear();
+        for p in polygon {
+            cdt.insert(Point2::new(p.x, p.y))
+                .map_err(|_| TriangulationError::InvalidVertex)?;
+        }
+        if cdt.num_vertices() != n {
+            return Err(TriangulationError::DuplicateVertex);
+        }
+        for i in 0..n {
+            let (a, b) = (
+                FixedVertexHandle::from_index(i),
+                FixedVertexHandle::from_index((i + 1) % n),
+            );
+            if cdt.exists_constraint(a, b) {
                 continue;
             }
-            if let Some(g) = e.rev().face().as_inner() {
-                if !inside[g.fix().index()] {
-                    inside[g.fix().index()] = true;
-                    stack.push(g.fix());
+            if cdt.try_add_constraint(a, b).is_empty() {
+                return Err(TriangulationError::SelfIntersecting);
+            }
+        }
+        self.inside.clear();
+        self.inside.resize(cdt.num_all_faces(), false);
+        let (inside, stack) = (&mut self.inside, &mut self.stack);
+        stack.clear();
+        for face in cdt.inner_faces() {
+            for e in face.adjacent_edges() {
+                let (u, v) = (e.from().fix().index(), e.to().fix().index());
+                if v == (u + 1) % n && cdt.is_constraint_edge(e.as_undirected().fix()) {
+                    if !inside[face.fix().index()] {
+                        inside[face.fix().index()] = true;
+                        stack.push(face.fix());
+                    }
+                    break;
                 }
             }
         }
-    }
-    let mut out = Vec::with_capacity(n - 2);
-    for face in cdt.inner_faces() {
-        if inside[face.fix().index()] {
-            let [a, b, c] = face.vertices().map(|v| v.fix().index() as u32);
-            out.push([a, b, c]);
+        while let Some(f) = stack.pop() {
+            for e in cdt.face(f).adjacent_edges() {
+                if cdt.is_constraint_edge(e.as_undirected().fix()) {
+                    continue;
+                }
+                if let Some(g) = e.rev().face().as_inner() {
+                    if !inside[g.fix().index()] {
+                        inside[g.fix().index()] = true;
+                        stack.push(g.fix());
+                    }
+                }
+            }
         }
+        out.reserve(n - 2);
+        for face in cdt.inner_faces() {
+            if inside[face.fix().index()] {
+                let [a, b, c] = face.vertices().map(|v| v.fix().index() as u32);
+                out.push([a, b, c]);
+            }
+        }
+        Ok(())
     }
-    Ok(out)
 }
 
 /// A fragment with its triangles.
@@ -124,10 +206,12 @@ pub struct TriangulatedFragment {
 pub fn triangulate_all(
     fragments: Vec<Fragment>,
 ) -> Result<Vec<TriangulatedFragment>, TriangulationError> {
+    let mut t = Triangulator::new();
     fragments
         .into_iter()
         .map(|fragment| {
-            let triangles = triangulate(&fragment.polygon)?;
+            let mut triangles = Vec::new();
+            t.triangulate_into(&fragment.polygon, &mut triangles)?;
             Ok(TriangulatedFragment {
                 fragment,
                 triangles,
