@@ -3,7 +3,8 @@
 //!
 //! Side by side, in the same process, the usual alternative: a Voronoi shatter of the same pane
 //! into the same number of fragments (`voronator` 0.2.1, cells clipped to the pane, then the
-//! same spade triangulation), and the same pattern on an 8192² grid. Besides criterion's own
+//! same spade triangulation, one reused [`Triangulator`] for both), and the same pattern on an
+//! 8192² grid. Besides criterion's own
 //! report, the bench prints a summary with interleaved medians and the two ratios the README
 //! quotes (targets: ours / Voronoi ≤ 1.0, 8192² / 2048² ≤ 1.5).
 //!
@@ -13,7 +14,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::Criterion;
-use fracture::triangulate::triangulate;
+use fracture::triangulate::Triangulator;
 use fracture::{FractureParams, Fracturer, Outline};
 use glam::DVec2;
 use rand_core::Rng as _;
@@ -21,24 +22,28 @@ use voronator::VoronoiDiagram;
 use voronator::delaunator::Point;
 
 /// Grows, extracts and triangulates; returns (fragments, triangles).
-fn ours(engine: &mut Fracturer, outline: &Outline, params: &FractureParams) -> (usize, usize) {
+fn ours(
+    engine: &mut Fracturer,
+    tri: &mut Triangulator,
+    outline: &Outline,
+    params: &FractureParams,
+) -> (usize, usize) {
     let pattern = engine.grow(outline, params).expect("valid parameters");
     let fragments = engine.fragments(&pattern);
-    let mut triangles = 0;
+    let mut triangles = Vec::new();
     for f in &fragments {
-        triangles += triangulate(&f.polygon)
-            .expect("fragments triangulate")
-            .len();
+        tri.triangulate_into(&f.polygon, &mut triangles)
+            .expect("fragments triangulate");
     }
-    (fragments.len(), triangles)
+    (fragments.len(), triangles.len())
 }
 
 /// Voronoi shatter of the unit square at `sites`, cells clipped to the square, then the same
 /// triangulation; returns (cells, triangles).
-fn voronoi(sites: &[(f64, f64)]) -> (usize, usize) {
+fn voronoi(tri: &mut Triangulator, sites: &[(f64, f64)]) -> (usize, usize) {
     let diagram = VoronoiDiagram::<Point>::from_tuple(&(0.0, 0.0), &(1.0, 1.0), sites)
         .expect("a Voronoi diagram exists");
-    let mut triangles = 0;
+    let mut triangles = Vec::new();
     let mut poly: Vec<DVec2> = Vec::new();
     for cell in diagram.cells() {
         poly.clear();
@@ -56,10 +61,11 @@ fn voronoi(sites: &[(f64, f64)]) -> (usize, usize) {
             poly.pop();
         }
         if poly.len() >= 3 {
-            triangles += triangulate(&poly).expect("cells triangulate").len();
+            tri.triangulate_into(&poly, &mut triangles)
+                .expect("cells triangulate");
         }
     }
-    (diagram.cells().len(), triangles)
+    (diagram.cells().len(), triangles.len())
 }
 
 fn params(crack_length: f64, grid: u32) -> FractureParams {
@@ -112,15 +118,16 @@ fn main() {
     let p2048 = params(a_c, 2048);
     let p8192 = params(a_c, 8192);
     let mut engine = Fracturer::new();
+    let mut tri = Triangulator::new();
 
     c.bench_function("fracture pipeline 2048²", |b| {
-        b.iter(|| black_box(ours(&mut engine, &outline, &p2048)))
+        b.iter(|| black_box(ours(&mut engine, &mut tri, &outline, &p2048)))
     });
     c.bench_function("voronoi shatter (voronator + spade)", |b| {
-        b.iter(|| black_box(voronoi(&sites)))
+        b.iter(|| black_box(voronoi(&mut tri, &sites)))
     });
     c.bench_function("fracture pipeline 8192²", |b| {
-        b.iter(|| black_box(ours(&mut engine, &outline, &p8192)))
+        b.iter(|| black_box(ours(&mut engine, &mut tri, &outline, &p8192)))
     });
 
     // Interleaved medians, so load drifts hit all three alike.
@@ -128,13 +135,13 @@ fn main() {
     let mut counts = ((0, 0), (0, 0), (0, 0));
     for _ in 0..41 {
         let t = Instant::now();
-        counts.0 = black_box(ours(&mut engine, &outline, &p2048));
+        counts.0 = black_box(ours(&mut engine, &mut tri, &outline, &p2048));
         t_ours.push(t.elapsed());
         let t = Instant::now();
-        counts.1 = black_box(voronoi(&sites));
+        counts.1 = black_box(voronoi(&mut tri, &sites));
         t_vor.push(t.elapsed());
         let t = Instant::now();
-        counts.2 = black_box(ours(&mut engine, &outline, &p8192));
+        counts.2 = black_box(ours(&mut engine, &mut tri, &outline, &p8192));
         t_fine.push(t.elapsed());
     }
     let (m_ours, m_vor, m_fine) = (median(t_ours), median(t_vor), median(t_fine));

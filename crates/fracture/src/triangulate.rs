@@ -67,8 +67,9 @@ pub fn triangulate(polygon: &[DVec2]) -> Result<Vec<[u32; 3]>, TriangulationErro
 /// scratch buffers of the inside classification, cleared (not freed) between polygons.
 ///
 /// The vertices are inserted in polygon order (so vertex handle `i` is polygon vertex `i`),
-/// then every side is added as a constraint edge; a side that would cross an earlier one is an
-/// error, not a panic.
+/// then every side that is not already an edge of the Delaunay triangulation is added as a
+/// constraint edge (a side that would cross another is an error, not a panic): the result is
+/// the constrained Delaunay triangulation of the polygon.
 ///
 /// ```
 /// use fracture::triangulate::Triangulator;
@@ -84,6 +85,7 @@ pub fn triangulate(polygon: &[DVec2]) -> Result<Vec<[u32; 3]>, TriangulationErro
 pub struct Triangulator {
     cdt: ConstrainedDelaunayTriangulation<Point2<f64>>,
     inside: Vec<bool>,
+    side: Vec<bool>,
     stack: Vec<FixedFaceHandle<spade::handles::InnerTag>>,
 }
 
@@ -135,16 +137,33 @@ impl Triangulator {
         if cdt.num_vertices() != n {
             return Err(TriangulationError::DuplicateVertex);
         }
+        // Most sides are already Delaunay edges (every side of a convex polygon is); only the
+        // missing ones go through spade's constraint insertion, which flips the edges across
+        // them. Existing sides never cross a new one, so they survive it.
         for i in 0..n {
             let (a, b) = (
                 FixedVertexHandle::from_index(i),
                 FixedVertexHandle::from_index((i + 1) % n),
             );
-            if cdt.exists_constraint(a, b) {
-                continue;
-            }
-            if cdt.try_add_constraint(a, b).is_empty() {
+            if cdt.get_edge_from_neighbors(a, b).is_none()
+                && cdt.try_add_constraint(a, b).is_empty()
+            {
                 return Err(TriangulationError::SelfIntersecting);
+            }
+        }
+        // The polygon's sides, by undirected edge, for the inside classification.
+        let side = &mut self.side;
+        side.clear();
+        side.resize(cdt.num_undirected_edges(), false);
+        for i in 0..n {
+            let (a, b) = (
+                FixedVertexHandle::from_index(i),
+                FixedVertexHandle::from_index((i + 1) % n),
+            );
+            match cdt.get_edge_from_neighbors(a, b) {
+                Some(e) => side[e.as_undirected().fix().index()] = true,
+                // A side split by a vertex lying on it: the polygon is not simple.
+                None => return Err(TriangulationError::SelfIntersecting),
             }
         }
         self.inside.clear();
@@ -154,7 +173,7 @@ impl Triangulator {
         for face in cdt.inner_faces() {
             for e in face.adjacent_edges() {
                 let (u, v) = (e.from().fix().index(), e.to().fix().index());
-                if v == (u + 1) % n && cdt.is_constraint_edge(e.as_undirected().fix()) {
+                if v == (u + 1) % n && side[e.as_undirected().fix().index()] {
                     if !inside[face.fix().index()] {
                         inside[face.fix().index()] = true;
                         stack.push(face.fix());
@@ -165,7 +184,7 @@ impl Triangulator {
         }
         while let Some(f) = stack.pop() {
             for e in cdt.face(f).adjacent_edges() {
-                if cdt.is_constraint_edge(e.as_undirected().fix()) {
+                if side[e.as_undirected().fix().index()] {
                     continue;
                 }
                 if let Some(g) = e.rev().face().as_inner() {
@@ -248,5 +267,75 @@ mod tests {
             tris.iter()
                 .all(|t| signed_area(&t.map(|i| poly[i as usize])) > 0.0)
         );
+    }
+
+    #[test]
+    fn crossing_sides_and_repeats_are_errors_not_panics() {
+        // A bow tie: sides 1 -> 2 and 3 -> 0 cross.
+        let bow = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(0.0, 1.0),
+        ];
+        assert_eq!(triangulate(&bow), Err(TriangulationError::SelfIntersecting));
+        let repeat = [DVec2::ZERO, DVec2::X, DVec2::X, DVec2::Y];
+        assert_eq!(
+            triangulate(&repeat),
+            Err(TriangulationError::DuplicateVertex)
+        );
+        let nan = [DVec2::ZERO, DVec2::X, DVec2::new(f64::NAN, 1.0)];
+        assert_eq!(triangulate(&nan), Err(TriangulationError::InvalidVertex));
+        assert_eq!(
+            triangulate(&[DVec2::ZERO, DVec2::X]),
+            Err(TriangulationError::TooFewVertices(2))
+        );
+    }
+
+    #[test]
+    fn one_triangulator_reused_matches_fresh_ones() {
+        // A non-convex comb (sides that are not Delaunay edges must be forced in), a convex
+        // hexagon and the L shape, in turn through one triangulator.
+        let comb: Vec<DVec2> = [
+            (0.0, 0.0),
+            (4.0, 0.0),
+            (4.0, 3.0),
+            (3.0, 0.4),
+            (2.0, 3.0),
+            (1.0, 0.4),
+            (0.0, 3.0),
+        ]
+        .map(|(x, y)| DVec2::new(x, y))
+        .to_vec();
+        let hexagon: Vec<DVec2> = (0..6)
+            .map(|k| {
+                let a = f64::from(k) * core::f64::consts::TAU / 6.0;
+                DVec2::new(a.cos(), a.sin())
+            })
+            .collect();
+        let mut t = Triangulator::new();
+        for poly in [&comb, &hexagon, &comb] {
+            let mut out = Vec::new();
+            t.triangulate_into(poly, &mut out).unwrap();
+            assert_eq!(out.len(), poly.len() - 2);
+            let area: f64 = out
+                .iter()
+                .map(|tri| signed_area(&tri.map(|i| poly[i as usize])))
+                .sum();
+            assert!((area - signed_area(poly)).abs() < 1e-12, "{area}");
+            assert!(
+                out.iter()
+                    .all(|tri| signed_area(&tri.map(|i| poly[i as usize])) > 0.0)
+            );
+            // Every side of the polygon is a side of exactly one triangle.
+            for i in 0..poly.len() {
+                let (u, v) = (i as u32, ((i + 1) % poly.len()) as u32);
+                let n = out
+                    .iter()
+                    .filter(|tri| (0..3).any(|k| tri[k] == u && tri[(k + 1) % 3] == v))
+                    .count();
+                assert_eq!(n, 1, "side {u}->{v}");
+            }
+        }
     }
 }
