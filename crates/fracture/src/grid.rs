@@ -175,38 +175,13 @@ impl Tracer {
         }
     }
 
-    /// The distance along the edge at which the next cell is entered.
-    #[inline(always)]
-    pub(crate) fn next_at(&self) -> f64 {
-        if self.tmx < self.tmy {
-            self.tmx
-        } else {
-            self.tmy
-        }
-    }
-
     /// Moves into the next cell(s), looking their pool indices up in `grid` (allocating on
     /// first touch). Within a 4 × 4 block the index of the new tip cell follows from the old
     /// one, so most steps touch no directory or table at all.
     #[inline(always)]
     pub(crate) fn enter_next(&mut self, frame: &Frame, grid: &mut Grid) -> Entered {
         if (self.tmx - self.tmy).abs() <= self.tie {
-            let side = [(self.cx + self.sx, self.cy), (self.cx, self.cy + self.sy)];
-            self.cx += self.sx;
-            self.cy += self.sy;
-            self.tmx += self.tdx;
-            self.tmy += self.tdy;
-            let side = side.map(|(x, y)| frame.inside(x, y).then(|| grid.cell_index(x, y)));
-            if !frame.inside(self.cx, self.cy) {
-                return match side {
-                    [None, None] => Entered::Outside,
-                    // The side cells still count; the walk ends after them (the tip cell stays
-                    // the last one inside).
-                    _ => Entered::Corner(side, usize::MAX),
-                };
-            }
-            (self.table, self.cell) = grid.locate(self.cx, self.cy);
-            Entered::Corner(side, self.cell)
+            self.enter_corner(frame, grid)
         } else if self.tmx < self.tmy {
             let old = self.cx;
             self.cx += self.sx;
@@ -241,6 +216,106 @@ impl Tracer {
             Entered::One(self.cell)
         }
     }
+
+    /// The hot loop of crack growth: enters cell after cell while the next one starts at a
+    /// distance `<= target` and, measured from `len`, `<= stop`; marks every empty cell it
+    /// enters with edge `id` and returns at the first cell that is not plain (already
+    /// occupied, through a corner, or outside the grid) for the caller to handle.
+    #[inline(always)]
+    pub(crate) fn walk_until(
+        &mut self,
+        target: f64,
+        len: f64,
+        stop: f64,
+        frame: &Frame,
+        grid: &mut Grid,
+        id: u32,
+    ) -> Walk {
+        let me = id + 1;
+        loop {
+            let (tmx, tmy) = (self.tmx, self.tmy);
+            let at = if tmx < tmy { tmx } else { tmy };
+            if at > target || at - len > stop {
+                return Walk::Reached;
+            }
+            if (tmx - tmy).abs() <= self.tie {
+                return Walk::Corner;
+            }
+            if tmx < tmy {
+                let old = self.cx;
+                self.cx += self.sx;
+                self.tmx += self.tdx;
+                if !frame.inside(self.cx, self.cy) {
+                    return Walk::Outside;
+                }
+                let moved = old ^ self.cx;
+                if moved & !3 == 0 {
+                    self.cell = self.cell.wrapping_add_signed(self.sx as isize);
+                } else if moved & !TILE_MASK == 0 {
+                    self.cell = grid.index_in(self.table, self.cx, self.cy);
+                } else {
+                    (self.table, self.cell) = grid.locate(self.cx, self.cy);
+                }
+            } else {
+                let old = self.cy;
+                self.cy += self.sy;
+                self.tmy += self.tdy;
+                if !frame.inside(self.cx, self.cy) {
+                    return Walk::Outside;
+                }
+                let moved = old ^ self.cy;
+                if moved & !3 == 0 {
+                    self.cell = self.cell.wrapping_add_signed(4 * self.sy as isize);
+                } else if moved & !TILE_MASK == 0 {
+                    self.cell = grid.index_in(self.table, self.cx, self.cy);
+                } else {
+                    (self.table, self.cell) = grid.locate(self.cx, self.cy);
+                }
+            }
+            let v = grid.cells[self.cell];
+            if v == 0 {
+                grid.cells[self.cell] = me;
+            } else if v != me {
+                return Walk::Occupied(self.cell);
+            }
+        }
+    }
+
+    /// [`enter_next`](Self::enter_next) through (or within rounding of) a cell corner: rare,
+    /// so kept out of the hot path.
+    #[cold]
+    #[inline(never)]
+    fn enter_corner(&mut self, frame: &Frame, grid: &mut Grid) -> Entered {
+        let side = [(self.cx + self.sx, self.cy), (self.cx, self.cy + self.sy)];
+        self.cx += self.sx;
+        self.cy += self.sy;
+        self.tmx += self.tdx;
+        self.tmy += self.tdy;
+        let side = side.map(|(x, y)| frame.inside(x, y).then(|| grid.cell_index(x, y)));
+        if !frame.inside(self.cx, self.cy) {
+            return match side {
+                [None, None] => Entered::Outside,
+                // The side cells still count; the walk ends after them (the tip cell stays
+                // the last one inside).
+                _ => Entered::Corner(side, usize::MAX),
+            };
+        }
+        (self.table, self.cell) = grid.locate(self.cx, self.cy);
+        Entered::Corner(side, self.cell)
+    }
+}
+
+/// Why [`Tracer::walk_until`] returned.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Walk {
+    /// The next cell starts beyond the target or the stop distance.
+    Reached,
+    /// The next step passes through a cell corner: take it with [`Tracer::enter_next`].
+    Corner,
+    /// The next cell is outside the grid.
+    Outside,
+    /// The tip entered cell `.0` (pool index), which holds other edges; not marked yet.
+    Occupied(usize),
 }
 
 /// The sparse tiled grid of edge ids.

@@ -45,7 +45,7 @@ use alloc::vec::Vec;
 use glam::DVec2;
 
 use crate::geom::{cross, rotate, unit_at};
-use crate::grid::{Entered, Grid, GridMemory, Occupants, Tracer};
+use crate::grid::{Entered, Grid, GridMemory, Occupants, Tracer, Walk};
 use crate::outline::Outline;
 use crate::params::{ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG};
 use crate::rng::PatternRng;
@@ -593,34 +593,34 @@ impl Run<'_> {
         }
         let frame = grid.frame();
         loop {
-            let at = tr.next_at();
-            if at > target {
-                break;
-            }
-            if let Some(h) = best {
-                if (at - len) > h.t * span {
-                    break;
-                }
-            }
-            match tr.enter_next(&frame, grid) {
-                Entered::One(i) => {
+            let stop = match best {
+                Some(h) => h.t * span,
+                None => f64::INFINITY,
+            };
+            match tr.walk_until(target, len, stop, &frame, grid, id) {
+                Walk::Reached | Walk::Outside => break,
+                Walk::Occupied(i) => {
                     let occ = grid.mark_at(i, id);
-                    if !matches!(occ, Occupants::None) {
-                        me.check(occ, grid, edges, &mut last, &mut best);
-                    }
+                    me.check(occ, grid, edges, &mut last, &mut best);
                 }
-                Entered::Corner(side, diagonal) => {
-                    for i in side.into_iter().flatten() {
+                Walk::Corner => match tr.enter_next(&frame, grid) {
+                    Entered::One(i) => {
                         let occ = grid.mark_at(i, id);
                         me.check(occ, grid, edges, &mut last, &mut best);
                     }
-                    if diagonal == usize::MAX {
-                        break;
+                    Entered::Corner(side, diagonal) => {
+                        for i in side.into_iter().flatten() {
+                            let occ = grid.mark_at(i, id);
+                            me.check(occ, grid, edges, &mut last, &mut best);
+                        }
+                        if diagonal == usize::MAX {
+                            break;
+                        }
+                        let occ = grid.mark_at(diagonal, id);
+                        me.check(occ, grid, edges, &mut last, &mut best);
                     }
-                    let occ = grid.mark_at(diagonal, id);
-                    me.check(occ, grid, edges, &mut last, &mut best);
-                }
-                Entered::Outside => break,
+                    Entered::Outside => break,
+                },
             }
         }
         if best.is_none() {
@@ -680,8 +680,10 @@ struct Mover {
 
 impl Mover {
     /// Tests the occupants of a cell the slice entered (skipping a repeat of the last single
-    /// occupant); keeps the nearest hit in `best`.
-    #[inline]
+    /// occupant); keeps the nearest hit in `best`. Cells are rarely shared, so this is kept
+    /// out of the walk's hot loop.
+    #[cold]
+    #[inline(never)]
     fn check(
         &self,
         occ: Occupants,
