@@ -39,10 +39,9 @@ const TILE_MASK: i32 = TILE - 1;
 const TILE_CELLS: usize = (TILE * TILE) as usize;
 /// Tag bit of a cell value that indexes the overflow list instead of naming one edge.
 const OVERFLOW: u32 = 1 << 31;
-/// Ties in the DDA parameter closer than this visit both side cells.
-const TIE: f64 = 1e-9;
-/// The same tie tolerance for [`Tracer`], in cells of distance along the edge: generous, since
-/// visiting an extra cell is harmless while missing one is not.
+/// Ties between the next vertical and horizontal crossing closer than this (in cells of
+/// distance along the edge) visit both side cells: generous, since visiting an extra cell is
+/// harmless while missing one is not.
 const TRACER_TIE_CELLS: f64 = 1e-6;
 
 /// The cell geometry of a grid: where it is and how fine. Copy, so walks need no borrow.
@@ -55,50 +54,6 @@ pub(crate) struct Frame {
 }
 
 impl Frame {
-    /// Visits the cells `[p0, p1]` touches in order, calling `visit(cx, cy, t)` with the segment
-    /// parameter `t ∈ [0, 1]` at which the cell is entered; stops when `visit` returns `false`.
-    #[inline]
-    pub(crate) fn walk(&self, p0: DVec2, p1: DVec2, mut visit: impl FnMut(i32, i32, f64) -> bool) {
-        let g0 = (p0 - self.origin) * self.inv_cell;
-        let g1 = (p1 - self.origin) * self.inv_cell;
-        let d = g1 - g0;
-        let mut cx = math::floor(g0.x) as i32;
-        let mut cy = math::floor(g0.y) as i32;
-        let (sx, tdx, mut tmx) = axis(g0.x, d.x, cx);
-        let (sy, tdy, mut tmy) = axis(g0.y, d.y, cy);
-        if !self.inside(cx, cy) || !visit(cx, cy, 0.0) {
-            return;
-        }
-        loop {
-            let t = if tmx < tmy { tmx } else { tmy };
-            if t > 1.0 + TIE {
-                return;
-            }
-            if (tmx - tmy).abs() <= TIE {
-                // Through (or within rounding of) a corner: the side cells too.
-                if self.inside(cx + sx, cy) && !visit(cx + sx, cy, t) {
-                    return;
-                }
-                if self.inside(cx, cy + sy) && !visit(cx, cy + sy, t) {
-                    return;
-                }
-                cx += sx;
-                cy += sy;
-                tmx += tdx;
-                tmy += tdy;
-            } else if tmx < tmy {
-                cx += sx;
-                tmx += tdx;
-            } else {
-                cy += sy;
-                tmy += tdy;
-            }
-            if !self.inside(cx, cy) || !visit(cx, cy, t) {
-                return;
-            }
-        }
-    }
-
     /// Whether cell `(cx, cy)` is in the grid.
     #[inline(always)]
     pub(crate) fn inside(&self, cx: i32, cy: i32) -> bool {
@@ -107,13 +62,16 @@ impl Frame {
 }
 
 #[inline(always)]
+/// (step, distance between crossings, distance to the first crossing) along one axis. The
+/// distance between crossings is finite (at most `f64::MAX`), so that the walk may multiply it
+/// by 0 without making a NaN.
 fn axis(g: f64, d: f64, c: i32) -> (i32, f64, f64) {
     if d > 0.0 {
-        (1, 1.0 / d, (f64::from(c) + 1.0 - g) / d)
+        (1, (1.0 / d).min(f64::MAX), (f64::from(c) + 1.0 - g) / d)
     } else if d < 0.0 {
-        (-1, -1.0 / d, (g - f64::from(c)) / -d)
+        (-1, (-1.0 / d).min(f64::MAX), (g - f64::from(c)) / -d)
     } else {
-        (0, f64::INFINITY, f64::INFINITY)
+        (0, f64::MAX, f64::INFINITY)
     }
 }
 
@@ -220,7 +178,8 @@ impl Tracer {
     /// The hot loop of crack growth: enters cell after cell while the next one starts at a
     /// distance `<= target` and, measured from `len`, `<= stop`; marks every empty cell it
     /// enters with edge `id` and returns at the first cell that is not plain (already
-    /// occupied, through a corner, or outside the grid) for the caller to handle.
+    /// occupied, through a corner, or outside the grid) for the caller to handle. A step that
+    /// would leave the grid is not taken, so the tip cell is always inside.
     #[inline(always)]
     pub(crate) fn walk_until(
         &mut self,
@@ -241,36 +200,30 @@ impl Tracer {
             if (tmx - tmy).abs() <= self.tie {
                 return Walk::Corner;
             }
-            if tmx < tmy {
-                let old = self.cx;
-                self.cx += self.sx;
-                self.tmx += self.tdx;
-                if !frame.inside(self.cx, self.cy) {
-                    return Walk::Outside;
-                }
-                let moved = old ^ self.cx;
-                if moved & !3 == 0 {
-                    self.cell = self.cell.wrapping_add_signed(self.sx as isize);
-                } else if moved & !TILE_MASK == 0 {
-                    self.cell = grid.index_in(self.table, self.cx, self.cy);
-                } else {
-                    (self.table, self.cell) = grid.locate(self.cx, self.cy);
-                }
+            // One step along x or y, without a branch on which: the choice is as good as
+            // random for a slanted crack, and a mispredicted branch per cell would cost more
+            // than the walk itself. Masks and a 0/1 factor select the axis; `d * 1 = d` and
+            // `t + d * 0 = t` exactly (the distances between crossings are finite), so the
+            // result is bit-identical to the branching form.
+            let x = tmx < tmy;
+            let mx = i32::from(x).wrapping_neg();
+            let (cx, cy) = (self.cx + (self.sx & mx), self.cy + (self.sy & !mx));
+            if !frame.inside(cx, cy) {
+                return Walk::Outside;
+            }
+            let xf = f64::from(u8::from(x));
+            self.tmx = tmx + self.tdx * xf;
+            self.tmy = tmy + self.tdy * (1.0 - xf);
+            let moved = (cx ^ self.cx) | (cy ^ self.cy);
+            let delta = (self.sx & mx) | ((4 * self.sy) & !mx);
+            self.cx = cx;
+            self.cy = cy;
+            if moved & !3 == 0 {
+                self.cell = self.cell.wrapping_add_signed(delta as isize);
+            } else if moved & !TILE_MASK == 0 {
+                self.cell = grid.index_in(self.table, cx, cy);
             } else {
-                let old = self.cy;
-                self.cy += self.sy;
-                self.tmy += self.tdy;
-                if !frame.inside(self.cx, self.cy) {
-                    return Walk::Outside;
-                }
-                let moved = old ^ self.cy;
-                if moved & !3 == 0 {
-                    self.cell = self.cell.wrapping_add_signed(4 * self.sy as isize);
-                } else if moved & !TILE_MASK == 0 {
-                    self.cell = grid.index_in(self.table, self.cx, self.cy);
-                } else {
-                    (self.table, self.cell) = grid.locate(self.cx, self.cy);
-                }
+                (self.table, self.cell) = grid.locate(cx, cy);
             }
             let v = grid.cells[self.cell];
             if v == 0 {
@@ -472,7 +425,7 @@ impl Grid {
 
     /// Marks cell `(cx, cy)` as crossed by edge `id` and returns what it held before:
     /// [`Occupants::None`] when empty or only `id`, otherwise the other occupants.
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn mark(&mut self, cx: i32, cy: i32, id: u32) -> Occupants {
         let i = self.cell_index(cx, cy);
         self.mark_at(i, id)
@@ -519,6 +472,13 @@ impl Grid {
             }
             c = chunk[3] - 1;
         }
+    }
+
+    /// Whether cell `i` holds nothing but (maybe) edge `id`.
+    #[inline(always)]
+    pub(crate) fn is_plain(&self, i: usize, id: u32) -> bool {
+        let v = self.cells[i];
+        v == 0 || v == id + 1
     }
 
     /// What cell `i` holds besides edge `id`, without marking it.
@@ -583,22 +543,44 @@ mod tests {
     use super::*;
 
     #[test]
-    fn walk_visits_a_corner_crossing_fully() {
-        let f = Frame {
-            origin: DVec2::ZERO,
-            inv_cell: 1.0,
-            nx: 10,
-            ny: 10,
-        };
-        let mut cells = Vec::new();
-        f.walk(DVec2::new(0.5, 0.5), DVec2::new(2.5, 2.5), |x, y, _| {
-            cells.push((x, y));
-            true
-        });
+    fn a_walk_through_a_corner_visits_both_side_cells() {
+        let mut g = Grid::default();
+        // Cells of 1 m over [0, 10]², origin at (-1, -1) (the one-cell margin).
+        g.reset(DVec2::ZERO, DVec2::splat(10.0), 10);
+        let frame = g.frame();
+        let dir = DVec2::ONE.normalize();
+        // From the middle of cell (1, 1) through the corners at (2, 2) and (3, 3).
+        let mut tr = Tracer::new(&frame, DVec2::splat(0.5), dir);
+        (tr.table, tr.cell) = g.locate(tr.cx, tr.cy);
+        let mut cells = vec![(tr.cx, tr.cy)];
+        let len = 2.0 * core::f64::consts::SQRT_2;
+        loop {
+            match tr.walk_until(len, 0.0, f64::INFINITY, &frame, &mut g, 0) {
+                Walk::Corner => {
+                    let side = [(tr.cx + tr.sx, tr.cy), (tr.cx, tr.cy + tr.sy)];
+                    assert!(matches!(tr.enter_next(&frame, &mut g), Entered::Corner(..)));
+                    cells.extend(side);
+                    cells.push((tr.cx, tr.cy));
+                }
+                Walk::Reached => break,
+                other => panic!("{other:?}"),
+            }
+        }
         assert_eq!(
             cells,
-            [(0, 0), (1, 0), (0, 1), (1, 1), (2, 1), (1, 2), (2, 2)]
+            [(1, 1), (2, 1), (1, 2), (2, 2), (3, 2), (2, 3), (3, 3)]
         );
+        // A plain walk marks every cell it enters.
+        let mut tr = Tracer::new(&frame, DVec2::new(0.5, 0.25), DVec2::X);
+        (tr.table, tr.cell) = g.locate(tr.cx, tr.cy);
+        assert!(matches!(
+            tr.walk_until(3.0, 0.0, f64::INFINITY, &frame, &mut g, 5),
+            Walk::Reached
+        ));
+        for cx in 2..=4 {
+            assert_eq!(g.occupants(cx, 1), [5], "cell ({cx}, 1)");
+        }
+        assert!(g.occupants(5, 1).is_empty());
     }
 
     #[test]

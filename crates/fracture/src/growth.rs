@@ -45,7 +45,7 @@ use alloc::vec::Vec;
 use glam::DVec2;
 
 use crate::geom::{cross, rotate, unit_at};
-use crate::grid::{Entered, Grid, GridMemory, Occupants, Tracer, Walk};
+use crate::grid::{Entered, Frame, Grid, GridMemory, Occupants, Tracer, Walk};
 use crate::outline::Outline;
 use crate::params::{ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG};
 use crate::rng::PatternRng;
@@ -192,10 +192,19 @@ impl CrackPattern {
 pub struct Fracturer {
     grid: Grid,
     pub(crate) faces: crate::arrangement::FaceScratch,
+    /// Growth scratch kept between patterns (cleared, not freed).
+    branches: Vec<Branch>,
+    alive: Vec<u32>,
+    queues: Vec<VecDeque<u32>>,
+    tree_alive: Vec<u32>,
+    /// Sizes of the last pattern's edge, vertex and split lists, to allocate the next
+    /// pattern's at once instead of growing them.
+    sizes: (usize, usize, usize),
 }
 
 struct Run<'a> {
     grid: &'a mut Grid,
+    frame: Frame,
     edges: Vec<Edge>,
     vertices: Vec<DVec2>,
     vertex_rounds: Vec<u32>,
@@ -233,12 +242,15 @@ impl Fracturer {
         let origins = params.validate(outline)?;
         let (lo, hi) = outline.bounds();
         let cell = self.grid.reset(lo, hi, params.grid_resolution);
+        let frame = self.grid.frame();
+        let (n_edges, n_vertices, n_splits) = self.sizes;
         let mut run = Run {
             grid: &mut self.grid,
-            edges: Vec::new(),
-            vertices: Vec::new(),
-            vertex_rounds: Vec::new(),
-            splits: Vec::new(),
+            frame,
+            edges: Vec::with_capacity(n_edges),
+            vertices: Vec::with_capacity(n_vertices),
+            vertex_rounds: Vec::with_capacity(n_vertices),
+            splits: Vec::with_capacity(n_splits),
             snap: cell * 1e-7,
             round: 0,
             collisions: 0,
@@ -266,20 +278,20 @@ impl Fracturer {
             });
         }
         for i in 0..n_out {
-            let (a, b) = (run.edges[i].a, run.edges[i].b);
-            let frame = run.grid.frame();
-            let grid = &mut *run.grid;
-            frame.walk(a, b, |cx, cy, _| {
-                grid.mark(cx, cy, i as u32);
-                true
-            });
+            let e = run.edges[i];
+            run.mark_side(e.a, e.dir, e.len, i as u32);
         }
 
         let mut rng = PatternRng::new(params.seed);
         let a_c = params.crack_length;
-        let mut branches: Vec<Branch> = Vec::new();
-        let mut alive: Vec<u32> = Vec::new();
-        let mut queues: Vec<VecDeque<u32>> = Vec::new();
+        let branches = &mut self.branches;
+        let alive = &mut self.alive;
+        let queues = &mut self.queues;
+        let tree_alive = &mut self.tree_alive;
+        branches.clear();
+        alive.clear();
+        tree_alive.clear();
+        queues.clear();
         for (t, &o) in origins.iter().enumerate() {
             let angle = match params.direction_deg {
                 Some(d) => d.to_radians(),
@@ -313,7 +325,7 @@ impl Fracturer {
         }
         let slices_for = |amount: f64| (libm_free_ceil(amount / (SYNC_CELLS * cell))).max(1.0);
         // Round 0: the micro-cracks' halves grow to a_c / 2.
-        run.grow_round(&mut branches, &alive, 0.5 * a_c, slices_for(0.5 * a_c));
+        run.grow_round(branches, alive, 0.5 * a_c, slices_for(0.5 * a_c));
 
         let half_wiggle = 0.5 * params.wiggle_angle_deg.to_radians();
         let half_var = 0.5 * params.angle_variation_deg.to_radians();
@@ -325,7 +337,6 @@ impl Fracturer {
         let slices = slices_for(a_c);
         let mut forks = 0usize;
         let mut capped = false;
-        let mut tree_alive: Vec<u32> = Vec::new();
         loop {
             alive.retain(|&b| branches[b as usize].alive);
             if alive.is_empty() {
@@ -338,7 +349,7 @@ impl Fracturer {
             run.round += 1;
             // 1. Wiggles.
             if params.wiggle_probability > 0.0 {
-                for &b in &alive {
+                for &b in alive.iter() {
                     let br = &mut branches[b as usize];
                     if br.fresh {
                         continue;
@@ -361,11 +372,11 @@ impl Fracturer {
                     }
                 }
             }
-            for &b in &alive {
+            for &b in alive.iter() {
                 branches[b as usize].fresh = false;
             }
             // 2. Growth by a_c.
-            run.grow_round(&mut branches, &alive, a_c, slices);
+            run.grow_round(branches, alive, a_c, slices);
             // 3. One fork per tree.
             for (t, queue) in queues.iter_mut().enumerate() {
                 if run.edges.len() - n_out + 2 > params.max_edges {
@@ -434,7 +445,7 @@ impl Fracturer {
             }
         }
         // Tips still propagating at a cap end where they are; they dangle.
-        for &b in &alive {
+        for &b in alive.iter() {
             let e = branches[b as usize].edge as usize;
             if run.edges[e].ended.is_none() {
                 let v = run.vertex(run.edges[e].b);
@@ -469,6 +480,7 @@ impl Fracturer {
             capped,
             grid: run.grid.memory(),
         };
+        self.sizes = (run.edges.len(), run.vertices.len(), run.splits.len());
         Ok(CrackPattern {
             outline: outline.clone(),
             edges: run.edges,
@@ -498,6 +510,42 @@ impl Run<'_> {
         self.vertices.push(p);
         self.vertex_rounds.push(self.round);
         (self.vertices.len() - 1) as u32
+    }
+
+    /// Marks every cell that outline side `id` (from `a`, unit direction `dir`, length `len`)
+    /// touches, with the same walk as the cracks (corners visit both side cells).
+    fn mark_side(&mut self, a: DVec2, dir: DVec2, len: f64, id: u32) {
+        let frame = self.frame;
+        let grid = &mut *self.grid;
+        let mut tr = Tracer::new(&frame, a, dir);
+        if !frame.inside(tr.cx, tr.cy) {
+            return;
+        }
+        (tr.table, tr.cell) = grid.locate(tr.cx, tr.cy);
+        grid.mark_at(tr.cell, id);
+        loop {
+            match tr.walk_until(len, 0.0, f64::INFINITY, &frame, grid, id) {
+                Walk::Reached | Walk::Outside => return,
+                Walk::Occupied(i) => {
+                    grid.mark_at(i, id);
+                }
+                Walk::Corner => match tr.enter_next(&frame, grid) {
+                    Entered::One(i) => {
+                        grid.mark_at(i, id);
+                    }
+                    Entered::Corner(side, diagonal) => {
+                        for i in side.into_iter().flatten() {
+                            grid.mark_at(i, id);
+                        }
+                        if diagonal == usize::MAX {
+                            return;
+                        }
+                        grid.mark_at(diagonal, id);
+                    }
+                    Entered::Outside => return,
+                },
+            }
+        }
     }
 
     /// Starts a new edge at `a` in direction `dir`; returns its growth state.
@@ -569,8 +617,43 @@ impl Run<'_> {
     /// tested again (another edge may have arrived there since), then every cell entered up to
     /// `target` is marked and its occupants tested. The nearest hit wins; the walk stops once
     /// the next cell starts beyond it.
-    #[inline]
+    #[inline(always)]
     fn advance(&mut self, g: &mut Growth, id: u32, target: f64) -> Option<Hit> {
+        // The common case, kept lean: nobody else in the tip's cell, and every cell up to the
+        // target empty. Anything else continues in the general walk below.
+        let pending = if self.grid.is_plain(g.tracer.cell, id) {
+            let frame = self.frame;
+            match g
+                .tracer
+                .walk_until(target, g.len, f64::INFINITY, &frame, self.grid, id)
+            {
+                Walk::Reached => {
+                    g.len = target;
+                    let e = &mut self.edges[id as usize];
+                    e.b = g.a + g.dir * target;
+                    e.len = target;
+                    return None;
+                }
+                w => Some(w),
+            }
+        } else {
+            None
+        };
+        self.advance_general(g, id, target, pending)
+    }
+
+    /// [`advance`](Self::advance) when a cell is shared, a corner is crossed or the grid ends:
+    /// `pending` is what the lean walk stopped at (`None`: the tip's cell holds others, test
+    /// them first).
+    #[cold]
+    #[inline(never)]
+    fn advance_general(
+        &mut self,
+        g: &mut Growth,
+        id: u32,
+        target: f64,
+        mut pending: Option<Walk>,
+    ) -> Option<Hit> {
         let me = Mover {
             id,
             a: g.a,
@@ -587,17 +670,23 @@ impl Run<'_> {
         let edges = &self.edges[..];
         let mut best: Option<Hit> = None;
         let mut last = NONE;
-        let occ = grid.peek(tr.cell, id);
-        if !matches!(occ, Occupants::None) {
-            me.check(occ, grid, edges, &mut last, &mut best);
+        if pending.is_none() {
+            let occ = grid.peek(tr.cell, id);
+            if !matches!(occ, Occupants::None) {
+                me.check(occ, grid, edges, &mut last, &mut best);
+            }
         }
-        let frame = grid.frame();
+        let frame = self.frame;
         loop {
             let stop = match best {
                 Some(h) => h.t * span,
                 None => f64::INFINITY,
             };
-            match tr.walk_until(target, len, stop, &frame, grid, id) {
+            let walk = match pending.take() {
+                Some(w) => w,
+                None => tr.walk_until(target, len, stop, &frame, grid, id),
+            };
+            match walk {
                 Walk::Reached | Walk::Outside => break,
                 Walk::Occupied(i) => {
                     let occ = grid.mark_at(i, id);
