@@ -152,8 +152,8 @@ fn several_crack_trees_tile_the_pane() {
     assert!((sum - 2.0).abs() < 2e-9, "{sum}");
 }
 
-/// Memory grows with crack length, not grid area: an 8192² grid allocates only the tiles the
-/// cracks touch, far below the 256 MiB of a dense `u32` grid.
+/// Memory grows with crack length, not grid area: an 8192² grid allocates only the cache lines
+/// (4 × 4 cells) and block tables the cracks touch, far below the 256 MiB of a dense `u32` grid.
 #[test]
 fn a_fine_grid_allocates_only_what_the_cracks_touch() {
     let pane = Outline::rectangle(1.0, 1.0).unwrap();
@@ -178,12 +178,16 @@ fn a_fine_grid_allocates_only_what_the_cracks_touch() {
         .map(|c| (c.end - c.start).length())
         .sum::<f64>()
         + 4.0;
-    // Each metre of crack crosses about 1.3 × 8192 / 16 tiles of 1 KiB; allow a factor 2.
-    let bound =
-        2.0 * length * 1.3 * 8192.0 / 16.0 * 1024.0 + (8194.0f64 / 16.0).ceil().powi(2) * 4.0;
+    // A metre of crack enters at most √2 × 8192 cells. A 64-byte line holds 16 cells and a
+    // crack crosses a line in about three to four of them, so the lines and tables cost about
+    // 20 bytes per cell of crack: allow 32, plus the directory of 16 × 16-cell tiles (4 bytes
+    // per tile, whole lines of 4 × 4 tiles).
+    let cells = length * core::f64::consts::SQRT_2 * 8192.0;
+    let directory = (8194.0f64 / 64.0).ceil().powi(2) * 64.0;
+    let bound = 32.0 * cells + directory;
     assert!(
         (m.bytes as f64) < bound,
-        "{} bytes for {length} m of crack",
+        "{} bytes for {length} m of crack (bound {bound})",
         m.bytes
     );
 }

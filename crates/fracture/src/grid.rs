@@ -309,9 +309,10 @@ const BLOCKS: usize = (TILE_CELLS) / LINE;
 pub struct GridMemory {
     /// Cells along x and y, including the one-cell margin on every side.
     pub cells: (u32, u32),
-    /// 16 × 16-cell tiles allocated for this pattern.
+    /// 16 × 16-cell tiles the cracks touched (each has a 64-byte block table).
     pub tiles: usize,
-    /// Bytes in use: the tile directory, the allocated tiles and the overflow lists.
+    /// Bytes in use: the tile directory, the block tables, the cell lines (64 bytes per
+    /// 4 × 4-cell block touched) and the overflow lists.
     pub bytes: usize,
 }
 

@@ -19,8 +19,9 @@
 //! - **Collisions** ([`grid`]): the paper's "bit bucket" — an occupancy grid whose cells hold
 //!   the ids of the edges that crossed them. Edges advance cell by cell, so no collision is
 //!   skipped, and the hit point is the exact segment intersection, snapped onto the hit edge so
-//!   both share one vertex. Only the colliding edge stops. The grid is sparse (tiles on first
-//!   touch): memory follows the crack length, not the grid area.
+//!   both share one vertex. Only the colliding edge stops. The grid is sparse (cache lines of
+//!   4 × 4 cells allocated on first touch, in touch order): memory follows the crack length,
+//!   not the grid area.
 //! - **Fragments** ([`arrangement`]): the faces of the planar arrangement of cracks and outline,
 //!   found by cutting edges at their (known) hit points, pruning dangling branches and tracing
 //!   faces in a half-edge graph. Each fragment records the round in which it closed.
