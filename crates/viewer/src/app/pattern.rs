@@ -150,11 +150,17 @@ impl PatternView {
                 born: c.born_round,
             })
             .collect();
+        let mut triangulator = fracture::triangulate::Triangulator::new();
         let fragments = fragments
             .into_iter()
             .map(|f| FragmentView {
-                triangles: fracture::triangulate::triangulate(&f.polygon)
-                    .unwrap_or_else(|_| fan(f.polygon.len())),
+                triangles: {
+                    let mut t = Vec::new();
+                    match triangulator.triangulate_into(&f.polygon, &mut t) {
+                        Ok(()) => t,
+                        Err(_) => fan(f.polygon.len()),
+                    }
+                },
                 polygon: f.polygon,
                 round: f.round,
                 area: f.area,

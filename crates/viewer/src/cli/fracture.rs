@@ -36,7 +36,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use fracture::triangulate::triangulate;
+use fracture::triangulate::Triangulator;
 use fracture::{ForkChoice, FractureParams, Fracturer, Outline};
 use glam::DVec2;
 
@@ -267,11 +267,13 @@ impl FractureArgs {
         let fragments = engine.fragments(&pattern);
         let t2 = Instant::now();
         let mut triangles = Vec::with_capacity(fragments.len());
+        let mut triangulator = Triangulator::new();
         for f in &fragments {
-            triangles.push(
-                triangulate(&f.polygon)
-                    .map_err(|e| UsageError(format!("triangulation failed: {e}")))?,
-            );
+            let mut tris = Vec::with_capacity(f.polygon.len().saturating_sub(2));
+            triangulator
+                .triangulate_into(&f.polygon, &mut tris)
+                .map_err(|e| UsageError(format!("triangulation failed: {e}")))?;
+            triangles.push(tris);
         }
         let t3 = Instant::now();
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
