@@ -99,13 +99,14 @@
 //! # Ok::<(), blast_core::BlastError>(())
 //! ```
 
-use core::f64::consts::LN_10;
 use core::ops::{BitOr, BitOrAssign};
 
 use glam::DVec3;
 
 use crate::BlastError;
-use crate::math::{cbrt, exp, log10};
+use crate::math::{
+    LOG2_10_TIMES_256, ROUND_SHIFT, cbrt, exp10, log10_fast, log10_normal, pow2_256_lanes,
+};
 use crate::rankine_hugoniot as rh;
 
 mod kb1984;
@@ -274,7 +275,9 @@ pub fn duration_fit_range(burst: Burst) -> (f64, f64) {
 ///
 /// [`BlastError::InvalidParameter`] when `z` is NaN, infinite or not > 0.
 pub fn scaled(z: f64, burst: Burst) -> Result<ScaledParameters, BlastError> {
-    if !(z.is_finite() && z > 0.0) {
+    // Finite and positive (NaN excluded); a Z in the fits' common range is, without more tests.
+    let [z0, z1] = table(burst).common_range;
+    if !((z >= z0 && z <= z1) || (z > 0.0 && z <= f64::MAX)) {
         return Err(BlastError::invalid(
             "z",
             z,
@@ -289,9 +292,9 @@ pub fn scaled(z: f64, burst: Burst) -> Result<ScaledParameters, BlastError> {
 pub fn shock_velocity(z: f64, burst: Burst) -> f64 {
     let z = if z > 1e-12 { z.min(1e12) } else { 1e-12 };
     let t = table(burst);
-    let lz = log10(z);
-    if z >= t.u.z_min() && z <= t.u.z_max() {
-        pow10(t.u.segment(z).log10_value(lz)) * 1e3
+    let lz = log10_fast(z);
+    if t.u.contains(z) {
+        t.raw(U, z, lz) * 1e3
     } else {
         cold_shock_velocity(t, z, lz) * 1e3
     }
@@ -407,6 +410,28 @@ impl Charge {
 // ---------------------------------------------------------------------------------------------
 // Evaluation
 // ---------------------------------------------------------------------------------------------
+//
+// [`scaled`] costs seven polynomials of 4 to 15 terms in a shifted log10 Z, seven powers of ten
+// and a logarithm. To keep that in the tens of nanoseconds, in plain `f64` arithmetic that gives
+// the same bits on every platform:
+//
+// - log10 Z and the powers are the table-driven routines of `crate::math` (inlined, no library
+//   call). The powers are 2^(t/256) with t = log10(Y)·256/log10(2): that factor is folded into
+//   the coefficients, so the reduction is exact and needs no multiplication.
+// - The Z range is cut into *zones* at the segment joints of all fits of the burst (four per
+//   burst), chosen without branches. A zone holds every quantity's segment for that Z interval,
+//   prepared at compile time ([`Lanes::new`]): each polynomial is re-centred on the zone (the
+//   Taylor shift P(u) = Σ C′_j·(u − u_c)^j, computed in double-double arithmetic and rounded
+//   once), which keeps every term small. (In u itself the terms of some fits reach 50 to 200 at
+//   the ends of the range while the value is below 1: Horner's scheme loses tens of ulp there,
+//   Estrin's more than a hundred; re-centred, the evaluation is within a few ulp of the exact
+//   polynomial.)
+// - The polynomials are evaluated by Estrin's scheme (four dependent multiply–add levels for
+//   15 terms instead of 14 for Horner's), the seven quantities in lockstep as the pairs
+//   (P_s, P_r), (I_s, I_r), (t_a, t_0) and the two halves of U, one vector register per pair.
+//
+// [`Lanes::single`] evaluates one quantity with exactly the operations of its lane, for
+// [`shock_velocity`] and the out-of-range rules, so every path gives the same bits.
 
 /// One polynomial segment of a Kingery–Bulmash fit.
 #[derive(Debug)]
@@ -435,36 +460,34 @@ pub(crate) const fn pad(c: &[f64]) -> [f64; MAX_TERMS] {
     out
 }
 
-impl Segment {
-    /// log10(Y) at log10(Z) = `lz`.
-    #[inline(always)]
-    fn log10_value(&self, lz: f64) -> f64 {
-        let u = self.k0 + self.k1 * lz;
-        let mut acc = 0.0;
-        for &c in self.c.iter().rev() {
-            acc = acc * u + c;
-        }
-        acc
-    }
-
-    /// log10(Y) of seven segments at once, in lockstep, so that the seven Horner chains
-    /// interleave instead of waiting on each other (the evaluation is latency-bound).
-    #[inline(always)]
-    fn log10_values7(segs: [&Self; 7], lz: f64) -> [f64; 7] {
-        let mut u = [0.0; 7];
-        for i in 0..7 {
-            u[i] = segs[i].k0 + segs[i].k1 * lz;
-        }
-        let mut acc = [0.0; 7];
-        for d in (0..MAX_TERMS).rev() {
-            for i in 0..7 {
-                acc[i] = acc[i] * u[i] + segs[i].c[d];
+/// Σ c_i·u^i on `L` lanes by Estrin's scheme: terms paired with u, pairs paired with u², and so
+/// on, an odd element at the end of a level carried up unchanged. `N` ≥ 1.
+#[inline(always)]
+fn estrin<const L: usize, const N: usize>(c: &[[f64; L]; N], u: [f64; L]) -> [f64; L] {
+    let mut v = *c;
+    let mut n = N;
+    let mut p = u;
+    while n > 1 {
+        let half = n / 2;
+        for i in 0..half {
+            for l in 0..L {
+                v[i][l] = v[2 * i][l] + v[2 * i + 1][l] * p[l];
             }
         }
-        acc
+        if n % 2 == 1 {
+            v[half] = v[n - 1];
+        }
+        n -= half;
+        for x in &mut p {
+            *x *= *x;
+        }
     }
+    v[0]
+}
 
-    /// (log10(Y), d log10(Y) / d log10(Z)) at log10(Z) = `lz`.
+impl Segment {
+    /// (log10(Y), d log10(Y) / d log10(Z)) at log10(Z) = `lz`, by Horner's scheme (for the
+    /// out-of-range rules and the inverse of P_s, which need the slope).
     fn log10_value_and_slope(&self, lz: f64) -> (f64, f64) {
         let u = self.k0 + self.k1 * lz;
         let mut acc = 0.0;
@@ -478,53 +501,48 @@ impl Segment {
 }
 
 /// A Kingery–Bulmash fit: contiguous segments, lowest Z first.
-#[derive(Debug)]
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct Fit {
     segments: &'static [Segment],
 }
 
 impl Fit {
     #[inline(always)]
-    fn z_min(&self) -> f64 {
+    const fn z_min(&self) -> f64 {
         self.segments[0].z_min
     }
 
     #[inline(always)]
-    fn z_max(&self) -> f64 {
+    const fn z_max(&self) -> f64 {
         self.segments[self.segments.len() - 1].z_max
     }
 
     /// The segment that covers `z` (the upper one at a joint; the end ones outside the range).
     #[inline(always)]
-    fn segment(&self, z: f64) -> &Segment {
+    const fn segment(&self, z: f64) -> &Segment {
         let n = self.segments.len();
-        for s in &self.segments[..n - 1] {
-            if z < s.z_max {
-                return s;
+        let mut i = 0;
+        while i + 1 < n {
+            if z < self.segments[i].z_max {
+                return &self.segments[i];
             }
+            i += 1;
         }
         &self.segments[n - 1]
     }
 
     /// (log10 Z, log10 Y, slope) at the start of the fit.
     fn start_state(&self) -> (f64, f64, f64) {
-        let lz = log10(self.z_min());
+        let lz = log10_fast(self.z_min());
         let (ly, s) = self.segments[0].log10_value_and_slope(lz);
         (lz, ly, s)
     }
 
     /// (log10 Z, log10 Y, slope) at the end of the fit.
     fn end_state(&self) -> (f64, f64, f64) {
-        let lz = log10(self.z_max());
+        let lz = log10_fast(self.z_max());
         let (ly, s) = self.segments[self.segments.len() - 1].log10_value_and_slope(lz);
         (lz, ly, s)
-    }
-
-    /// The fit's own value in its units (no range check: the end segments' polynomials are used
-    /// outside the range).
-    #[inline(always)]
-    fn raw(&self, z: f64, lz: f64) -> f64 {
-        pow10(self.segment(z).log10_value(lz))
     }
 
     #[inline(always)]
@@ -536,55 +554,391 @@ impl Fit {
     #[cold]
     fn extend_log_log(&self, z: f64, lz: f64) -> f64 {
         if z < self.z_min() {
-            pow10(self.start_state().1)
+            exp10(self.start_state().1)
         } else {
             let (lz_end, ly_end, slope) = self.end_state();
-            pow10(ly_end + slope * (lz - lz_end))
-        }
-    }
-
-    /// The value with the log-log extension, and whether it was extended.
-    #[inline(always)]
-    fn log_log(&self, z: f64, lz: f64) -> (f64, bool) {
-        if self.contains(z) {
-            (self.raw(z, lz), false)
-        } else {
-            (self.extend_log_log(z, lz), true)
+            exp10(ly_end + slope * (lz - lz_end))
         }
     }
 }
 
-/// The fits of one burst type (values in the fits' own units: kPa, kPa·ms, ms, m/ms).
+/// A double-double number hi + lo (|lo| ≤ ulp(hi)/2), for the compile-time preparation of the
+/// coefficient tables only.
+#[derive(Clone, Copy)]
+struct DoubleDouble(f64, f64);
+
+impl DoubleDouble {
+    const fn new(x: f64) -> Self {
+        Self(x, 0.0)
+    }
+
+    /// a + b with its rounding error (Knuth).
+    const fn two_sum(a: f64, b: f64) -> Self {
+        let s = a + b;
+        let bb = s - a;
+        Self(s, (a - (s - bb)) + (b - bb))
+    }
+
+    /// a + b with its rounding error, for |a| ≥ |b|.
+    const fn fast_two_sum(a: f64, b: f64) -> Self {
+        let s = a + b;
+        Self(s, b - (s - a))
+    }
+
+    /// a·b with its rounding error (Dekker, without fused multiply-add).
+    const fn two_prod(a: f64, b: f64) -> Self {
+        const fn split(a: f64) -> (f64, f64) {
+            let c = 134_217_729.0 * a;
+            let hi = c - (c - a);
+            (hi, a - hi)
+        }
+        let p = a * b;
+        let (ah, al) = split(a);
+        let (bh, bl) = split(b);
+        Self(p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
+    }
+
+    const fn add(self, o: Self) -> Self {
+        let s = Self::two_sum(self.0, o.0);
+        let t = Self::two_sum(self.1, o.1);
+        let s = Self::fast_two_sum(s.0, s.1 + t.0);
+        Self::fast_two_sum(s.0, s.1 + t.1)
+    }
+
+    const fn mul(self, o: Self) -> Self {
+        let p = Self::two_prod(self.0, o.0);
+        Self::fast_two_sum(p.0, p.1 + (self.0 * o.1 + self.1 * o.0))
+    }
+}
+
+/// 256/log10(2) in double-double: t = log10(Y) times this, Y = 2^(t/256).
+const LOG2_10_TIMES_256_DD: DoubleDouble =
+    DoubleDouble(LOG2_10_TIMES_256, 4.253_740_843_452_395_5e-14);
+
+/// Terms per lane pair: (P_s, P_r), (I_s, I_r), (t_a, t_0), the order of the fields of
+/// [`ScaledParameters`], so that each pair also goes out as one vector; and U split into its low
+/// and high halves, C′_0..C′_7 and C′_8..C′_14 (U = low + u⁸·high, which is exactly what
+/// Estrin's tree computes for 15 terms). Each is the longest fit of the pair over both bursts
+/// (checked at compile time). The same sizes for both bursts keep one copy of the code, which the
+/// compiler cannot specialise on one burst's constant tables (it vectorizes the lanes less well
+/// when it does).
+const TERMS_A: usize = 12;
+const TERMS_B: usize = 9;
+const TERMS_C: usize = 10;
+const TERMS_D: usize = 8;
+/// The most segment joints of one burst's fits together (free air: I_s at 0.792, t_0 at 0.888
+/// and 2.28; surface: 0.955, 1.01, 2.78).
+const MAX_JOINTS: usize = 3;
+
+/// Lane of each quantity in [`Lanes`] (U has lanes 6 and 7, its low and high halves).
+const PS: usize = 0;
+const PR: usize = 1;
+const IS: usize = 2;
+const IR: usize = 3;
+const TA: usize = 4;
+const T0: usize = 5;
+const U: usize = 6;
+
+/// Every quantity's segment on one zone, as lanes (see [`PS`]...[`U`]), re-centred: the lane
+/// value is t = Σ a_j·(k0 + k1·log10 Z)^j = log10(Y)·256/log10(2), and Y = 2^(t/256)
+/// ([`pow2_256_lanes`]).
+#[derive(Debug, Clone, Copy)]
+// 16-byte aligned (every field is a multiple of 16 bytes), so that the vector loads of coefficient
+// pairs can be folded into the arithmetic instructions.
+#[repr(C, align(16))]
+struct Zone {
+    k0: [f64; 8],
+    k1: [f64; 8],
+    a: [[f64; 2]; TERMS_A],
+    b: [[f64; 2]; TERMS_B],
+    c: [[f64; 2]; TERMS_C],
+    d: [[f64; 2]; TERMS_D],
+}
+
+/// The lockstep evaluation tables of one burst.
+#[derive(Debug)]
+struct Lanes {
+    /// Sorted segment joints of all fits (+∞ where there are fewer than [`MAX_JOINTS`]).
+    joints: [f64; MAX_JOINTS],
+    /// Zone k covers [joints[k−1], joints[k]).
+    zones: [Zone; MAX_JOINTS + 1],
+}
+
+/// Copies `a[first..]` into lane `lane` of `dst`, checking that nothing non-zero is dropped.
+const fn fill<const N: usize>(
+    dst: &mut [[f64; 2]; N],
+    lane: usize,
+    a: &[f64; MAX_TERMS],
+    first: usize,
+) {
+    let mut i = first;
+    while i < MAX_TERMS {
+        if i - first < N {
+            dst[i - first][lane] = a[i];
+        } else {
+            assert!(a[i] == 0.0, "a fit has more terms than its lane pair");
+        }
+        i += 1;
+    }
+}
+
+/// The coefficients of `seg` re-centred on the part of [`z_lo`, `z_hi`] that the segment covers,
+/// times 256/log10(2), and the new k0: Σ a_j·(k0′ + k1·lz)^j = (Σ C_i·(k0 + k1·lz)^i)·256/log10(2).
+const fn recentred(seg: &Segment, z_lo: f64, z_hi: f64) -> ([f64; MAX_TERMS], f64) {
+    let lo = if z_lo > seg.z_min { z_lo } else { seg.z_min };
+    let hi = if z_hi < seg.z_max { z_hi } else { seg.z_max };
+    // The centre of the u interval, rounded to a multiple of 1/1024 for the new k0 (any centre
+    // gives the same polynomial; this one keeps the terms small).
+    let mid = seg.k0 + seg.k1 * 0.5 * (log10_normal(lo) + log10_normal(hi));
+    let k0 = {
+        let d = (seg.k0 - mid) * 1024.0;
+        let r = (d + ROUND_SHIFT) - ROUND_SHIFT;
+        r / 1024.0
+    };
+    // u = u_c + u′ with u′ = k0′ + k1·lz: u_c = k0 − k0′, exact in double-double.
+    let uc = DoubleDouble::two_sum(seg.k0, -k0);
+    let mut c = [DoubleDouble::new(0.0); MAX_TERMS];
+    let mut i = 0;
+    while i < MAX_TERMS {
+        c[i] = DoubleDouble::new(seg.c[i]);
+        i += 1;
+    }
+    // Taylor shift by repeated synthetic division: coefficients of P(u_c + u′) in u′.
+    let mut j = 0;
+    while j + 1 < MAX_TERMS {
+        let mut i = MAX_TERMS - 1;
+        while i > j {
+            c[i - 1] = c[i - 1].add(uc.mul(c[i]));
+            i -= 1;
+        }
+        j += 1;
+    }
+    let mut a = [0.0; MAX_TERMS];
+    let mut i = 0;
+    while i < MAX_TERMS {
+        a[i] = c[i].mul(LOG2_10_TIMES_256_DD).0;
+        i += 1;
+    }
+    (a, k0)
+}
+
+impl Lanes {
+    /// The tables for the fits in lane order, P_s, P_r, I_s, I_r, t_a, t_0, U.
+    const fn new(fits: [&Fit; 7]) -> Self {
+        let mut joints = [f64::INFINITY; MAX_JOINTS];
+        let mut count = 0;
+        let mut f = 0;
+        while f < 7 {
+            let segs = fits[f].segments;
+            let mut s = 0;
+            while s + 1 < segs.len() {
+                let j = segs[s].z_max;
+                let mut seen = false;
+                let mut k = 0;
+                while k < count {
+                    seen |= joints[k] == j;
+                    k += 1;
+                }
+                if !seen {
+                    assert!(count < MAX_JOINTS, "more segment joints than MAX_JOINTS");
+                    // Insertion in order.
+                    let mut k = count;
+                    while k > 0 && joints[k - 1] > j {
+                        joints[k] = joints[k - 1];
+                        k -= 1;
+                    }
+                    joints[k] = j;
+                    count += 1;
+                }
+                s += 1;
+            }
+            f += 1;
+        }
+        let empty = Zone {
+            k0: [0.0; 8],
+            k1: [0.0; 8],
+            a: [[0.0; 2]; TERMS_A],
+            b: [[0.0; 2]; TERMS_B],
+            c: [[0.0; 2]; TERMS_C],
+            d: [[0.0; 2]; TERMS_D],
+        };
+        let mut zones = [empty; MAX_JOINTS + 1];
+        let mut k = 0;
+        while k <= MAX_JOINTS {
+            // The zone's Z interval; every fit's segment at its lower end is its segment on the
+            // whole zone.
+            let z_lo = if k == 0 { 0.0 } else { joints[k - 1] };
+            let z_hi = if k == MAX_JOINTS {
+                f64::INFINITY
+            } else {
+                joints[k]
+            };
+            let zone = &mut zones[k];
+            let mut lane = 0;
+            while lane < 7 {
+                let seg = fits[lane].segment(z_lo);
+                let (a, k0) = recentred(seg, z_lo, z_hi);
+                zone.k0[lane] = k0;
+                zone.k1[lane] = seg.k1;
+                match lane {
+                    PS | PR => fill(&mut zone.a, lane % 2, &a, 0),
+                    IS | IR => fill(&mut zone.b, lane % 2, &a, 0),
+                    TA | T0 => fill(&mut zone.c, lane % 2, &a, 0),
+                    _ => {
+                        // U: the low half in lane 6, the high half in lane 7.
+                        zone.k0[U + 1] = k0;
+                        zone.k1[U + 1] = seg.k1;
+                        let mut i = 0;
+                        while i < TERMS_D {
+                            zone.d[i][0] = a[i];
+                            i += 1;
+                        }
+                        fill(&mut zone.d, 1, &a, TERMS_D);
+                    }
+                }
+                lane += 1;
+            }
+            k += 1;
+        }
+        Self { joints, zones }
+    }
+
+    /// The zone of `z` (branch-free: the number of joints at or below `z`).
+    #[inline(always)]
+    fn zone(&self, z: f64) -> &Zone {
+        let mut k = 0;
+        for j in self.joints {
+            k += usize::from(z >= j);
+        }
+        &self.zones[k]
+    }
+
+    /// The fits' values (fit units) P_s, P_r, I_s, I_r, t_a, t_0, then the low and high halves
+    /// of U's polynomial and u⁸ for it ([`shock_velocity_from_lanes`] finishes U), at `z` with
+    /// log10(`z`) = `lz`. Outside a fit's range its polynomial is used as it is.
+    ///
+    /// Not inlined, and every pair stored as a pair: so the compiler's vectorizer pairs the lanes
+    /// as they are paired here (one vector register per pair all the way), instead of mixing them
+    /// with each other or with the caller's scalar work.
+    #[inline(never)]
+    fn values(&self, z: f64, lz: f64) -> [f64; 9] {
+        let zone = self.zone(z);
+        let u: [f64; 8] = core::array::from_fn(|i| zone.k0[i] + zone.k1[i] * lz);
+        // The longest dependency chains first (U, then P_s, which the caller continues), so that
+        // they are the oldest work when the lanes compete for the execution units.
+        let d = estrin(&zone.d, [u[6], u[7]]);
+        let u2 = u[6] * u[6];
+        let u4 = u2 * u2;
+        let a = pow2_256_lanes(estrin(&zone.a, [u[0], u[1]]));
+        let b = pow2_256_lanes(estrin(&zone.b, [u[2], u[3]]));
+        let c = pow2_256_lanes(estrin(&zone.c, [u[4], u[5]]));
+        [a[0], a[1], b[0], b[1], c[0], c[1], d[0], d[1], u4 * u4]
+    }
+
+    /// The value (fit units) of the quantity in lane `lane` ([`PS`]...[`U`]) at `z` with
+    /// log10(`z`) = `lz`, with exactly the operations of [`Lanes::values`].
+    #[inline(always)]
+    fn single(&self, lane: usize, z: f64, lz: f64) -> f64 {
+        fn half<const N: usize>(c: &[[f64; 2]; N], l: usize, u: f64) -> f64 {
+            estrin(&c.map(|p| [p[l]]), [u])[0]
+        }
+        let zone = self.zone(z);
+        let u = zone.k0[lane] + zone.k1[lane] * lz;
+        let t = match lane {
+            PS | PR => half(&zone.a, lane % 2, u),
+            IS | IR => half(&zone.b, lane % 2, u),
+            TA | T0 => half(&zone.c, lane % 2, u),
+            _ => {
+                let u2 = u * u;
+                let u4 = u2 * u2;
+                return shock_velocity_from_halves(
+                    half(&zone.d, 0, u),
+                    half(&zone.d, 1, u),
+                    u4 * u4,
+                );
+            }
+        };
+        pow2_256_lanes([t])[0]
+    }
+}
+
+/// U (fit units) from the halves of its polynomial and u⁸: the last level of Estrin's scheme and
+/// the power.
+#[inline(always)]
+fn shock_velocity_from_halves(low: f64, high: f64, u8: f64) -> f64 {
+    pow2_256_lanes([low + u8 * high])[0]
+}
+
+/// U (fit units) from the last three values of [`Lanes::values`].
+#[inline(always)]
+fn shock_velocity_from_lanes(v: &[f64; 9]) -> f64 {
+    shock_velocity_from_halves(v[6], v[7], v[8])
+}
+
+/// The fits of one burst type (values in the fits' own units: kPa, kPa·ms, ms, m/ms) and their
+/// lockstep tables.
 #[derive(Debug)]
 struct Table {
     ps: Fit,
-    pr: Fit,
     is: Fit,
     ir: Fit,
-    ta: Fit,
     t0: Fit,
     u: Fit,
+    /// Every fit (P_r and t_a included) in lockstep.
+    lanes: Lanes,
+    /// The Z range common to all fits.
+    common_range: [f64; 2],
 }
 
-static FREE_AIR: Table = Table {
-    ps: kb1984::FREE_AIR_SIDE_ON_OVERPRESSURE,
-    pr: kb1984::FREE_AIR_REFLECTED_OVERPRESSURE,
-    is: kb1984::FREE_AIR_SIDE_ON_IMPULSE,
-    ir: kb1984::FREE_AIR_REFLECTED_IMPULSE,
-    ta: kb1984::FREE_AIR_ARRIVAL_TIME,
-    t0: kb1984::FREE_AIR_POSITIVE_DURATION,
-    u: kb1984::FREE_AIR_SHOCK_VELOCITY,
-};
+impl Table {
+    const fn new(ps: Fit, pr: Fit, is: Fit, ir: Fit, ta: Fit, t0: Fit, u: Fit) -> Self {
+        let fits = [&ps, &pr, &is, &ir, &ta, &t0, &u];
+        let lanes = Lanes::new(fits);
+        let mut common_range = [f64::NEG_INFINITY, f64::INFINITY];
+        let mut f = 0;
+        while f < 7 {
+            common_range[0] = common_range[0].max(fits[f].z_min());
+            common_range[1] = common_range[1].min(fits[f].z_max());
+            f += 1;
+        }
+        Self {
+            ps,
+            is,
+            ir,
+            t0,
+            u,
+            lanes,
+            common_range,
+        }
+    }
 
-static SURFACE: Table = Table {
-    ps: kb1984::SURFACE_SIDE_ON_OVERPRESSURE,
-    pr: kb1984::SURFACE_REFLECTED_OVERPRESSURE,
-    is: kb1984::SURFACE_SIDE_ON_IMPULSE,
-    ir: kb1984::SURFACE_REFLECTED_IMPULSE,
-    ta: kb1984::SURFACE_ARRIVAL_TIME,
-    t0: kb1984::SURFACE_POSITIVE_DURATION,
-    u: kb1984::SURFACE_SHOCK_VELOCITY,
-};
+    /// The fit's own value (fit units) of the quantity in lane `lane` at `z` with log10(`z`) =
+    /// `lz` (no range check: the end segments' polynomials are used outside the range).
+    #[inline(always)]
+    fn raw(&self, lane: usize, z: f64, lz: f64) -> f64 {
+        self.lanes.single(lane, z, lz)
+    }
+}
+
+static FREE_AIR: Table = Table::new(
+    kb1984::FREE_AIR_SIDE_ON_OVERPRESSURE,
+    kb1984::FREE_AIR_REFLECTED_OVERPRESSURE,
+    kb1984::FREE_AIR_SIDE_ON_IMPULSE,
+    kb1984::FREE_AIR_REFLECTED_IMPULSE,
+    kb1984::FREE_AIR_ARRIVAL_TIME,
+    kb1984::FREE_AIR_POSITIVE_DURATION,
+    kb1984::FREE_AIR_SHOCK_VELOCITY,
+);
+
+static SURFACE: Table = Table::new(
+    kb1984::SURFACE_SIDE_ON_OVERPRESSURE,
+    kb1984::SURFACE_REFLECTED_OVERPRESSURE,
+    kb1984::SURFACE_SIDE_ON_IMPULSE,
+    kb1984::SURFACE_REFLECTED_IMPULSE,
+    kb1984::SURFACE_ARRIVAL_TIME,
+    kb1984::SURFACE_POSITIVE_DURATION,
+    kb1984::SURFACE_SHOCK_VELOCITY,
+);
 
 #[inline(always)]
 fn table(burst: Burst) -> &'static Table {
@@ -594,42 +948,34 @@ fn table(burst: Burst) -> &'static Table {
     }
 }
 
-/// 10^x.
+/// 10^x (any x; see [`exp10`]).
 #[inline(always)]
 fn pow10(x: f64) -> f64 {
-    exp(x * LN_10)
+    exp10(x)
 }
 
 /// Every value at `z` (finite, > 0): the body of [`scaled`].
-#[inline]
+#[inline(always)]
 fn evaluate(z: f64, burst: Burst) -> ScaledParameters {
     let t = table(burst);
-    let lz = log10(z);
-    let (ps, pr, is, ir, ta, t0, u, flags) = if t.t0.contains(z) && t.ps.contains(z) {
-        // The common case: every fit in range, all seven evaluated in lockstep.
-        let segs = [
-            t.ps.segment(z),
-            t.pr.segment(z),
-            t.is.segment(z),
-            t.ir.segment(z),
-            t.ta.segment(z),
-            t.t0.segment(z),
-            t.u.segment(z),
-        ];
-        let l = Segment::log10_values7(segs, lz);
-        (
-            pow10(l[0]),
-            pow10(l[1]),
-            pow10(l[2]),
-            pow10(l[3]),
-            pow10(l[4]),
-            pow10(l[5]),
-            pow10(l[6]),
-            Extrapolation::NONE,
-        )
+    let [z0, z1] = t.common_range;
+    let (ps, pr, is, ir, ta, t0, u, flags) = if z >= z0 && z <= z1 {
+        // The common case: every fit in range (Z is normal here).
+        let v = t.lanes.values(z, log10_normal(z));
+        let u = shock_velocity_from_lanes(&v);
+        (v[0], v[1], v[2], v[3], v[4], v[5], u, Extrapolation::NONE)
+    } else if t.ps.contains(z) {
+        // Only the duration is out of its range (its fit starts later).
+        let lz = log10_fast(z);
+        let v = t.lanes.values(z, lz);
+        let u = shock_velocity_from_lanes(&v);
+        let (t0, flags) = cold_duration(t, z, lz);
+        (v[0], v[1], v[2], v[3], v[4], t0, u, flags)
     } else {
-        cold_all(t, z, lz)
+        cold_all(t, z, log10_fast(z))
     };
+    // Exactly the functions of `rankine_hugoniot` (a documented property: q, u and ρ are the
+    // Rankine–Hugoniot values of the returned P_s); their common P_s/P0 is computed once.
     let ps_pa = ps * 1e3;
     ScaledParameters {
         z,
@@ -648,33 +994,32 @@ fn evaluate(z: f64, burst: Burst) -> ScaledParameters {
     }
 }
 
-/// Every value (fit units) and the flags when some fit is out of range.
+/// The duration (fit units), extended outside its fit, and its flags.
 #[cold]
 #[inline(never)]
-fn cold_all(t: &Table, z: f64, lz: f64) -> (f64, f64, f64, f64, f64, f64, f64, Extrapolation) {
-    let (ps, pr, is, ir, ta, u, mut flags) = if t.ps.contains(z) {
-        (
-            t.ps.raw(z, lz),
-            t.pr.raw(z, lz),
-            t.is.raw(z, lz),
-            t.ir.raw(z, lz),
-            t.ta.raw(z, lz),
-            t.u.raw(z, lz),
-            Extrapolation::NONE,
-        )
+fn cold_duration(t: &Table, z: f64, lz: f64) -> (f64, Extrapolation) {
+    if t.t0.contains(z) {
+        (t.raw(T0, z, lz), Extrapolation::NONE)
     } else {
-        cold_main(t, z, lz)
-    };
-    let (t0, t0_ext) = t.t0.log_log(z, lz);
-    if t0_ext {
-        flags |= Extrapolation::POSITIVE_DURATION;
-        flags |= if z < t.t0.z_min() {
+        let side = if z < t.t0.z_min() {
             Extrapolation::NEAR_FIELD
         } else {
             Extrapolation::FAR_FIELD
         };
+        (
+            t.t0.extend_log_log(z, lz),
+            Extrapolation::POSITIVE_DURATION | side,
+        )
     }
-    (ps, pr, is, ir, ta, t0, u, flags)
+}
+
+/// Every value (fit units) and the flags when Z is outside the P_s fit.
+#[cold]
+#[inline(never)]
+fn cold_all(t: &Table, z: f64, lz: f64) -> (f64, f64, f64, f64, f64, f64, f64, Extrapolation) {
+    let (ps, pr, is, ir, ta, u, flags) = cold_main(t, z, lz);
+    let (t0, t0_flags) = cold_duration(t, z, lz);
+    (ps, pr, is, ir, ta, t0, u, flags | t0_flags)
 }
 
 /// P_s, P_r, I_s, I_r, t_a, U (fit units) and flags outside the common range.
@@ -687,19 +1032,19 @@ fn cold_main(t: &Table, z: f64, lz: f64) -> (f64, f64, f64, f64, f64, f64, Extra
     let (pr, ta, side) = if z < t.ps.z_min() {
         // Near field: P_r/P_s held; t_a proportional to Z (a constant-speed start).
         let z0 = t.ps.z_min();
-        let l0 = log10(z0);
+        let l0 = log10_fast(z0);
         (
-            t.pr.raw(z0, l0),
-            t.ta.raw(z0, l0) * (z / z0),
+            t.raw(PR, z0, l0),
+            t.raw(TA, z0, l0) * (z / z0),
             Extrapolation::NEAR_FIELD,
         )
     } else {
         let z1 = t.ps.z_max();
-        let l1 = log10(z1);
-        let u_end = t.u.raw(z1, l1);
+        let l1 = log10_fast(z1);
+        let u_end = t.raw(U, z1, l1);
         let pr = ps * far_field_reflection_ratio(t, ps * 1e3);
         // `min` keeps Z near f64::MAX finite.
-        let ta = (t.ta.raw(z1, l1) + (z - z1) / u_end).min(f64::MAX);
+        let ta = (t.raw(TA, z1, l1) + (z - z1) / u_end).min(f64::MAX);
         (pr, ta, Extrapolation::FAR_FIELD)
     };
     let u = cold_shock_velocity(t, z, lz);
@@ -725,9 +1070,9 @@ fn cold_shock_velocity(t: &Table, z: f64, lz: f64) -> f64 {
         return pow10(t.u.start_state().1);
     }
     let z1 = t.u.z_max();
-    let l1 = log10(z1);
-    let u_end = t.u.raw(z1, l1) * 1e3;
-    let ps_end = t.ps.raw(z1, l1) * 1e3;
+    let l1 = log10_fast(z1);
+    let u_end = t.raw(U, z1, l1) * 1e3;
+    let ps_end = t.raw(PS, z1, l1) * 1e3;
     let ps = t.ps.extend_log_log(z, lz) * 1e3;
     let c0 = rh::SOUND_SPEED;
     let excess = (rh::shock_mach_number(ps) - 1.0) / (rh::shock_mach_number(ps_end) - 1.0);
@@ -739,9 +1084,9 @@ fn cold_shock_velocity(t: &Table, z: f64, lz: f64) -> f64 {
 /// C_r = 2 + (C_r,end − 2)·(C_RH(P_s) − 2)/(C_RH(P_s,end) − 2).
 fn far_field_reflection_ratio(t: &Table, ps: f64) -> f64 {
     let z1 = t.ps.z_max();
-    let l1 = log10(z1);
-    let ps_end = t.ps.raw(z1, l1) * 1e3;
-    let cr_end = t.pr.raw(z1, l1) * 1e3 / ps_end;
+    let l1 = log10_fast(z1);
+    let ps_end = t.raw(PS, z1, l1) * 1e3;
+    let cr_end = t.raw(PR, z1, l1) * 1e3 / ps_end;
     let rh_ratio = (rh::normal_reflection_coefficient(ps) - 2.0)
         / (rh::normal_reflection_coefficient(ps_end) - 2.0);
     2.0 + (cr_end - 2.0) * rh_ratio
@@ -751,7 +1096,7 @@ fn far_field_reflection_ratio(t: &Table, ps: f64) -> f64 {
 fn invert_side_on_overpressure(t: &Table, ps_kpa: f64) -> f64 {
     let f = &t.ps;
     let (lz_end, ly_end, slope_end) = f.end_state();
-    let target = log10(ps_kpa);
+    let target = log10_fast(ps_kpa);
     if target <= ly_end {
         // Far-field line: exact inverse (the end slope is negative).
         let lz = lz_end + (target - ly_end) / slope_end;
@@ -795,6 +1140,286 @@ mod tests {
     use super::*;
 
     const BURSTS: [Burst; 2] = [Burst::FreeAir, Burst::Surface];
+
+    /// An independent, straightforward evaluation of every value, as this module computed them
+    /// before the lockstep evaluation: each fit by Horner's scheme, 10^x as exp(x·ln 10) and
+    /// log10 Z from the platform (`crate::math`), the Rankine–Hugoniot values from
+    /// [`crate::rankine_hugoniot`], and the same out-of-range rules.
+    mod reference {
+        use super::super::*;
+        use crate::math::{exp, log10};
+        use core::f64::consts::LN_10;
+
+        fn pow10(x: f64) -> f64 {
+            exp(x * LN_10)
+        }
+
+        /// log10 Y of one segment by Horner's scheme.
+        fn horner(s: &Segment, lz: f64) -> f64 {
+            let u = s.k0 + s.k1 * lz;
+            s.c.iter().rev().fold(0.0, |acc, &c| acc * u + c)
+        }
+
+        fn raw(f: &Fit, z: f64, lz: f64) -> f64 {
+            pow10(horner(f.segment(z), lz))
+        }
+
+        fn state(s: &Segment, z: f64) -> (f64, f64, f64) {
+            let lz = log10(z);
+            let (ly, slope) = s.log10_value_and_slope(lz);
+            (lz, ly, slope)
+        }
+
+        fn extend_log_log(f: &Fit, z: f64, lz: f64) -> f64 {
+            if z < f.z_min() {
+                pow10(state(&f.segments[0], f.z_min()).1)
+            } else {
+                let (lz_end, ly_end, slope) = state(&f.segments[f.segments.len() - 1], f.z_max());
+                pow10(ly_end + slope * (lz - lz_end))
+            }
+        }
+
+        /// The fits of one burst, from the coefficient tables.
+        pub(in super::super) struct Fits {
+            pub ps: Fit,
+            pub pr: Fit,
+            pub is: Fit,
+            pub ir: Fit,
+            pub ta: Fit,
+            pub t0: Fit,
+            pub u: Fit,
+        }
+
+        pub(in super::super) fn fits(burst: Burst) -> Fits {
+            match burst {
+                Burst::FreeAir => Fits {
+                    ps: kb1984::FREE_AIR_SIDE_ON_OVERPRESSURE,
+                    pr: kb1984::FREE_AIR_REFLECTED_OVERPRESSURE,
+                    is: kb1984::FREE_AIR_SIDE_ON_IMPULSE,
+                    ir: kb1984::FREE_AIR_REFLECTED_IMPULSE,
+                    ta: kb1984::FREE_AIR_ARRIVAL_TIME,
+                    t0: kb1984::FREE_AIR_POSITIVE_DURATION,
+                    u: kb1984::FREE_AIR_SHOCK_VELOCITY,
+                },
+                Burst::Surface => Fits {
+                    ps: kb1984::SURFACE_SIDE_ON_OVERPRESSURE,
+                    pr: kb1984::SURFACE_REFLECTED_OVERPRESSURE,
+                    is: kb1984::SURFACE_SIDE_ON_IMPULSE,
+                    ir: kb1984::SURFACE_REFLECTED_IMPULSE,
+                    ta: kb1984::SURFACE_ARRIVAL_TIME,
+                    t0: kb1984::SURFACE_POSITIVE_DURATION,
+                    u: kb1984::SURFACE_SHOCK_VELOCITY,
+                },
+            }
+        }
+
+        fn far_field_reflection_ratio(t: &Fits, ps: f64) -> f64 {
+            let z1 = t.ps.z_max();
+            let l1 = log10(z1);
+            let ps_end = raw(&t.ps, z1, l1) * 1e3;
+            let cr_end = raw(&t.pr, z1, l1) * 1e3 / ps_end;
+            let rh_ratio = (rh::normal_reflection_coefficient(ps) - 2.0)
+                / (rh::normal_reflection_coefficient(ps_end) - 2.0);
+            2.0 + (cr_end - 2.0) * rh_ratio
+        }
+
+        fn shock_velocity_outside(t: &Fits, z: f64, lz: f64) -> f64 {
+            if z < t.u.z_min() {
+                return pow10(state(&t.u.segments[0], t.u.z_min()).1);
+            }
+            let z1 = t.u.z_max();
+            let l1 = log10(z1);
+            let u_end = raw(&t.u, z1, l1) * 1e3;
+            let ps_end = raw(&t.ps, z1, l1) * 1e3;
+            let ps = extend_log_log(&t.ps, z, lz) * 1e3;
+            let c0 = rh::SOUND_SPEED;
+            let excess = (rh::shock_mach_number(ps) - 1.0) / (rh::shock_mach_number(ps_end) - 1.0);
+            (c0 + (u_end - c0) * excess) * 1e-3
+        }
+
+        pub(super) fn scaled(z: f64, burst: Burst) -> ScaledParameters {
+            let t = &fits(burst);
+            let lz = log10(z);
+            let mut flags = Extrapolation::NONE;
+            let (ps, pr, is, ir, ta, u);
+            if t.ps.contains(z) {
+                ps = raw(&t.ps, z, lz);
+                pr = raw(&t.pr, z, lz);
+                is = raw(&t.is, z, lz);
+                ir = raw(&t.ir, z, lz);
+                ta = raw(&t.ta, z, lz);
+                u = raw(&t.u, z, lz);
+            } else {
+                ps = extend_log_log(&t.ps, z, lz);
+                is = extend_log_log(&t.is, z, lz);
+                ir = extend_log_log(&t.ir, z, lz);
+                let side;
+                if z < t.ps.z_min() {
+                    let z0 = t.ps.z_min();
+                    let l0 = log10(z0);
+                    pr = raw(&t.pr, z0, l0);
+                    ta = raw(&t.ta, z0, l0) * (z / z0);
+                    side = Extrapolation::NEAR_FIELD;
+                } else {
+                    let z1 = t.ps.z_max();
+                    let l1 = log10(z1);
+                    pr = ps * far_field_reflection_ratio(t, ps * 1e3);
+                    ta = (raw(&t.ta, z1, l1) + (z - z1) / raw(&t.u, z1, l1)).min(f64::MAX);
+                    side = Extrapolation::FAR_FIELD;
+                }
+                u = shock_velocity_outside(t, z, lz);
+                flags = Extrapolation(
+                    Extrapolation::ALL_QUANTITIES.0 & !Extrapolation::POSITIVE_DURATION.0,
+                ) | side;
+            }
+            let t0 = if t.t0.contains(z) {
+                raw(&t.t0, z, lz)
+            } else {
+                flags |= Extrapolation::POSITIVE_DURATION;
+                flags |= if z < t.t0.z_min() {
+                    Extrapolation::NEAR_FIELD
+                } else {
+                    Extrapolation::FAR_FIELD
+                };
+                extend_log_log(&t.t0, z, lz)
+            };
+            let ps_pa = ps * 1e3;
+            ScaledParameters {
+                z,
+                side_on_overpressure: ps_pa,
+                reflected_overpressure: pr * 1e3,
+                side_on_impulse: is,
+                reflected_impulse: ir,
+                arrival_time: ta * 1e-3,
+                positive_duration: t0 * 1e-3,
+                shock_velocity: u * 1e3,
+                dynamic_pressure: rh::dynamic_pressure(ps_pa),
+                particle_velocity: rh::particle_velocity(ps_pa),
+                density: rh::density(ps_pa),
+                extrapolated: flags,
+            }
+        }
+    }
+
+    /// Every value against [`reference::scaled`] on 10,000 log-spaced Z in 0.01..1000 (near
+    /// field, every segment of both bursts, far field), plus every segment end and its
+    /// neighbouring doubles: relative error at most 1e-13 and exactly the same flags.
+    #[test]
+    fn matches_the_reference_evaluation() {
+        let mut zs: alloc::vec::Vec<f64> = (0..10_000)
+            .map(|i| 0.01 * 1e5f64.powf(f64::from(i) / 9_999.0))
+            .collect();
+        for b in BURSTS {
+            let t = reference::fits(b);
+            for f in [&t.ps, &t.pr, &t.is, &t.ir, &t.ta, &t.t0, &t.u] {
+                for s in f.segments {
+                    for z in [s.z_min, s.z_max] {
+                        zs.extend([
+                            z,
+                            f64::from_bits(z.to_bits() - 1),
+                            f64::from_bits(z.to_bits() + 1),
+                        ]);
+                    }
+                }
+            }
+        }
+        let mut worst = [(0.0f64, 0.0f64); 10];
+        for b in BURSTS {
+            for &z in &zs {
+                let p = scaled(z, b).unwrap();
+                let r = reference::scaled(z, b);
+                assert_eq!(p.extrapolated, r.extrapolated, "{b:?} z = {z}");
+                assert_eq!(p.z, r.z);
+                let pairs = [
+                    (p.side_on_overpressure, r.side_on_overpressure),
+                    (p.reflected_overpressure, r.reflected_overpressure),
+                    (p.side_on_impulse, r.side_on_impulse),
+                    (p.reflected_impulse, r.reflected_impulse),
+                    (p.arrival_time, r.arrival_time),
+                    (p.positive_duration, r.positive_duration),
+                    (p.shock_velocity, r.shock_velocity),
+                    (p.dynamic_pressure, r.dynamic_pressure),
+                    (p.particle_velocity, r.particle_velocity),
+                    (p.density, r.density),
+                ];
+                for (k, (a, e)) in pairs.into_iter().enumerate() {
+                    let err = (a / e - 1.0).abs();
+                    assert!(
+                        err <= 1e-13,
+                        "{b:?} z = {z}, value {k}: {a} vs {e} ({err:e})"
+                    );
+                    if err > worst[k].0 {
+                        worst[k] = (err, z);
+                    }
+                }
+            }
+        }
+        // Shown with `--nocapture`.
+        #[cfg(feature = "std")]
+        std::println!("largest relative errors (value: error at Z): {worst:?}");
+    }
+
+    /// Inside the fits' ranges every fitted value is within a few ulp of the exact value of its
+    /// polynomial (computed here in double-double arithmetic by Horner's scheme, from the same
+    /// rounded log10 Z), more accurate than the straightforward evaluation of the reference.
+    #[test]
+    fn fitted_values_are_within_a_few_ulp_of_the_exact_polynomials() {
+        use crate::math::exp;
+        type Dd = DoubleDouble;
+        // ln 10 in double-double.
+        const LN_10: Dd = DoubleDouble(core::f64::consts::LN_10, -2.170_756_223_382_249_4e-16);
+        for b in BURSTS {
+            let (t, f) = (table(b), reference::fits(b));
+            let fits = [&f.ps, &f.pr, &f.is, &f.ir, &f.ta, &f.t0, &f.u];
+            for (lane, f) in fits.into_iter().enumerate() {
+                let mut worst: f64 = 0.0;
+                for i in 0..4_000 {
+                    let z = f.z_min() * (f.z_max() / f.z_min()).powf(f64::from(i) / 3_999.0);
+                    let lz = log10_fast(z);
+                    let s = f.segment(z);
+                    let u = Dd::new(s.k0).add(Dd::two_prod(s.k1, lz));
+                    let ly =
+                        s.c.iter()
+                            .rev()
+                            .fold(Dd::new(0.0), |acc, &c| acc.mul(u).add(Dd::new(c)));
+                    let x = ly.mul(LN_10);
+                    let exact = exp(x.0) * (1.0 + x.1);
+                    let err = (t.raw(lane, z, lz) / exact - 1.0).abs();
+                    // Four ulp of Y, plus four ulp of log10 Y: the resolution of log10 Y itself,
+                    // which any computation of 10^(log10 Y) inherits (ln 10·ulp relative).
+                    let ulp = f64::EPSILON;
+                    let tolerance = 4.0 * ulp + 4.0 * core::f64::consts::LN_10 * ulp * ly.0.abs();
+                    worst = worst.max(err / tolerance);
+                }
+                assert!(worst <= 1.0, "lane {lane}: {worst} of the tolerance");
+            }
+        }
+    }
+
+    /// The lockstep lanes and a segment evaluated alone ([`Segment::value`], used by
+    /// [`shock_velocity`] and the out-of-range rules) give the same bits.
+    #[test]
+    fn lanes_and_segments_agree_exactly() {
+        for t in [&FREE_AIR, &SURFACE] {
+            for i in 0..2_000 {
+                let z = t.ps.z_min() * (t.ps.z_max() / t.ps.z_min()).powf(f64::from(i) / 1_999.0);
+                let lz = log10_fast(z);
+                let v = t.lanes.values(z, lz);
+                let lane = [
+                    v[0],
+                    v[1],
+                    v[2],
+                    v[3],
+                    v[4],
+                    v[5],
+                    shock_velocity_from_lanes(&v),
+                ];
+                for (k, v) in lane.into_iter().enumerate() {
+                    assert_eq!(v.to_bits(), t.raw(k, z, lz).to_bits(), "z = {z}, fit {k}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn errors_for_bad_z() {
