@@ -975,7 +975,7 @@ fn evaluate(z: f64, burst: Burst) -> ScaledParameters {
         cold_all(t, z, log10_fast(z))
     };
     // Exactly the functions of `rankine_hugoniot` (a documented property: q, u and ρ are the
-    // Rankine–Hugoniot values of the returned P_s); their common P_s/P0 is computed once.
+    // Rankine–Hugoniot values of the returned P_s, to the bit).
     let ps_pa = ps * 1e3;
     ScaledParameters {
         z,
