@@ -95,20 +95,6 @@ pub(crate) struct Tracer {
     pub(crate) table: u32,
 }
 
-/// The cells one step of a [`Tracer`] entered, as pool indices (marking is the caller's).
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Entered {
-    /// One cell.
-    One(usize),
-    /// Through a corner: the two side cells, then the diagonal one (the new tip cell); `None`
-    /// for a side cell outside the grid, `usize::MAX` for a diagonal cell outside it (the walk
-    /// ends after the side cells).
-    Corner([Option<usize>; 2], usize),
-    /// The next cell is outside the grid: the walk is over (cells only move away from the grid
-    /// from there, so nothing later is inside).
-    Outside,
-}
-
 impl Tracer {
     /// A tracer for an edge starting at `a` in unit direction `dir`.
     pub(crate) fn new(frame: &Frame, a: DVec2, dir: DVec2) -> Self {
@@ -130,48 +116,6 @@ impl Tracer {
             tie: TRACER_TIE_CELLS * cell,
             cell: usize::MAX,
             table: 0,
-        }
-    }
-
-    /// Moves into the next cell(s), looking their pool indices up in `grid` (allocating on
-    /// first touch). Within a 4 × 4 block the index of the new tip cell follows from the old
-    /// one, so most steps touch no directory or table at all.
-    #[inline(always)]
-    pub(crate) fn enter_next(&mut self, frame: &Frame, grid: &mut Grid) -> Entered {
-        if (self.tmx - self.tmy).abs() <= self.tie {
-            self.enter_corner(frame, grid)
-        } else if self.tmx < self.tmy {
-            let old = self.cx;
-            self.cx += self.sx;
-            self.tmx += self.tdx;
-            if !frame.inside(self.cx, self.cy) {
-                return Entered::Outside;
-            }
-            let moved = old ^ self.cx;
-            if moved & !3 == 0 {
-                self.cell = self.cell.wrapping_add_signed(self.sx as isize);
-            } else if moved & !TILE_MASK == 0 {
-                self.cell = grid.index_in(self.table, self.cx, self.cy);
-            } else {
-                (self.table, self.cell) = grid.locate(self.cx, self.cy);
-            }
-            Entered::One(self.cell)
-        } else {
-            let old = self.cy;
-            self.cy += self.sy;
-            self.tmy += self.tdy;
-            if !frame.inside(self.cx, self.cy) {
-                return Entered::Outside;
-            }
-            let moved = old ^ self.cy;
-            if moved & !3 == 0 {
-                self.cell = self.cell.wrapping_add_signed(4 * self.sy as isize);
-            } else if moved & !TILE_MASK == 0 {
-                self.cell = grid.index_in(self.table, self.cx, self.cy);
-            } else {
-                (self.table, self.cell) = grid.locate(self.cx, self.cy);
-            }
-            Entered::One(self.cell)
         }
     }
 
@@ -234,27 +178,25 @@ impl Tracer {
         }
     }
 
-    /// [`enter_next`](Self::enter_next) through (or within rounding of) a cell corner: rare,
-    /// so kept out of the hot path.
+    /// The step [`walk_until`](Self::walk_until) hands back at a cell corner (rare, so kept
+    /// out of the hot loop): through (or within rounding of) the corner, visiting both side
+    /// cells, then the diagonal one, which becomes the tip cell. Returns their pool indices in
+    /// that order (allocating on first touch), `None` for a cell outside the grid; a diagonal
+    /// cell outside ends the walk (the tip cell stays the last one inside).
     #[cold]
     #[inline(never)]
-    fn enter_corner(&mut self, frame: &Frame, grid: &mut Grid) -> Entered {
+    pub(crate) fn cross_corner(&mut self, frame: &Frame, grid: &mut Grid) -> [Option<usize>; 3] {
         let side = [(self.cx + self.sx, self.cy), (self.cx, self.cy + self.sy)];
         self.cx += self.sx;
         self.cy += self.sy;
         self.tmx += self.tdx;
         self.tmy += self.tdy;
-        let side = side.map(|(x, y)| frame.inside(x, y).then(|| grid.cell_index(x, y)));
-        if !frame.inside(self.cx, self.cy) {
-            return match side {
-                [None, None] => Entered::Outside,
-                // The side cells still count; the walk ends after them (the tip cell stays
-                // the last one inside).
-                _ => Entered::Corner(side, usize::MAX),
-            };
-        }
-        (self.table, self.cell) = grid.locate(self.cx, self.cy);
-        Entered::Corner(side, self.cell)
+        let [a, b] = side.map(|(x, y)| frame.inside(x, y).then(|| grid.cell_index(x, y)));
+        let diagonal = frame.inside(self.cx, self.cy).then(|| {
+            (self.table, self.cell) = grid.locate(self.cx, self.cy);
+            self.cell
+        });
+        [a, b, diagonal]
     }
 }
 
@@ -263,7 +205,7 @@ impl Tracer {
 pub(crate) enum Walk {
     /// The next cell starts beyond the target or the stop distance.
     Reached,
-    /// The next step passes through a cell corner: take it with [`Tracer::enter_next`].
+    /// The next step passes through a cell corner: take it with [`Tracer::cross_corner`].
     Corner,
     /// The next cell is outside the grid.
     Outside,
@@ -559,7 +501,8 @@ mod tests {
             match tr.walk_until(len, 0.0, f64::INFINITY, &frame, &mut g, 0) {
                 Walk::Corner => {
                     let side = [(tr.cx + tr.sx, tr.cy), (tr.cx, tr.cy + tr.sy)];
-                    assert!(matches!(tr.enter_next(&frame, &mut g), Entered::Corner(..)));
+                    let entered = tr.cross_corner(&frame, &mut g);
+                    assert!(entered.iter().all(Option::is_some), "{entered:?}");
                     cells.extend(side);
                     cells.push((tr.cx, tr.cy));
                 }

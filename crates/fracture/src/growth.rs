@@ -45,7 +45,7 @@ use alloc::vec::Vec;
 use glam::DVec2;
 
 use crate::geom::{cross, rotate, unit_at};
-use crate::grid::{Entered, Frame, Grid, GridMemory, Occupants, Tracer, Walk};
+use crate::grid::{Frame, Grid, GridMemory, Occupants, Tracer, Walk};
 use crate::outline::Outline;
 use crate::params::{ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG};
 use crate::rng::PatternRng;
@@ -529,21 +529,15 @@ impl Run<'_> {
                 Walk::Occupied(i) => {
                     grid.mark_at(i, id);
                 }
-                Walk::Corner => match tr.enter_next(&frame, grid) {
-                    Entered::One(i) => {
+                Walk::Corner => {
+                    let cells = tr.cross_corner(&frame, grid);
+                    for i in cells.into_iter().flatten() {
                         grid.mark_at(i, id);
                     }
-                    Entered::Corner(side, diagonal) => {
-                        for i in side.into_iter().flatten() {
-                            grid.mark_at(i, id);
-                        }
-                        if diagonal == usize::MAX {
-                            return;
-                        }
-                        grid.mark_at(diagonal, id);
+                    if cells[2].is_none() {
+                        return;
                     }
-                    Entered::Outside => return,
-                },
+                }
             }
         }
     }
@@ -692,24 +686,16 @@ impl Run<'_> {
                     let occ = grid.mark_at(i, id);
                     me.check(occ, grid, edges, &mut last, &mut best);
                 }
-                Walk::Corner => match tr.enter_next(&frame, grid) {
-                    Entered::One(i) => {
+                Walk::Corner => {
+                    let cells = tr.cross_corner(&frame, grid);
+                    for i in cells.into_iter().flatten() {
                         let occ = grid.mark_at(i, id);
                         me.check(occ, grid, edges, &mut last, &mut best);
                     }
-                    Entered::Corner(side, diagonal) => {
-                        for i in side.into_iter().flatten() {
-                            let occ = grid.mark_at(i, id);
-                            me.check(occ, grid, edges, &mut last, &mut best);
-                        }
-                        if diagonal == usize::MAX {
-                            break;
-                        }
-                        let occ = grid.mark_at(diagonal, id);
-                        me.check(occ, grid, edges, &mut last, &mut best);
+                    if cells[2].is_none() {
+                        break;
                     }
-                    Entered::Outside => break,
-                },
+                }
             }
         }
         if best.is_none() {
