@@ -107,10 +107,11 @@ fn golden_digest_of_random_fork_choice_with_two_trees() {
 }
 
 // Computed with the `libm` feature on (this package enables it): pure-Rust maths, the same bits
-// on every platform. With the platform's maths (glibc here) one `sin`/`cos` in this pattern
-// differs in its last bit and the digest is 0x9c9d_7b26_308a_02bc instead: the reason the bake
-// and these tests use `libm`.
-const GOLDEN_STOCHASTIC: u64 = 0x7efd_ecbe_cf63_ea2f;
-const GOLDEN_STOCHASTIC_COUNTS: (usize, usize) = (423, 69);
-const GOLDEN_RANDOM: u64 = 0xab4f_6f47_be0a_371b;
-const GOLDEN_RANDOM_COUNTS: (usize, usize) = (162, 78);
+// on every platform. With the platform's maths (glibc here) a `sin`/`cos` in a pattern may
+// differ in its last bit, which changes the digest: the reason the bake and these tests use
+// `libm`. Last changed when growth moved to continuous time (every tip at the same speed, the
+// later arrival at a crossing stops), which changes which of two edges stops in some crossings.
+const GOLDEN_STOCHASTIC: u64 = 0xaaf5_9cb6_421f_463f;
+const GOLDEN_STOCHASTIC_COUNTS: (usize, usize) = (438, 67);
+const GOLDEN_RANDOM: u64 = 0xf6b7_029e_f27f_3146;
+const GOLDEN_RANDOM_COUNTS: (usize, usize) = (160, 81);

@@ -1,29 +1,34 @@
 //! The sparse occupancy grid (the paper's "bit bucket" with pointers).
 //!
-//! Every cell an edge passes through holds that edge's id, so a collision names both edges at
-//! once. A cell crossed by several edges (near forks and hit points) holds a tagged index into a
-//! small chained overflow list, so no edge is ever forgotten by a cell.
+//! Every cell an edge passes through holds that edge's id, so two edges sharing a cell name
+//! each other at once. The grid has the resolution asked for
+//! ([`FractureParams::grid_resolution`](crate::FractureParams::grid_resolution) cells along the
+//! outline's longer side, plus a one-cell margin all round); how it stores its cells is what
+//! makes it cheap.
 //!
-//! # Memory
+//! # Storage
 //!
-//! Cells are stored in 4 × 4-cell blocks of one 64-byte cache line each, so a crack walking in
-//! any direction stays in one line for several cells. A flat directory of 16 × 16-cell tiles
-//! (4 bytes per tile, in groups of 4 × 4 tiles per line, allocated zeroed so the operating
-//! system maps its pages lazily) points to each touched tile's block table (64 bytes), which
-//! points to each touched block's line. Tables and lines are appended to two pools in the order
-//! the cracks reach them, so memory grows with the length of crack drawn, not with the grid's
-//! area, and what a pattern touches is contiguous: an 8192² grid costs a 1 MiB directory
-//! (mostly never mapped) plus about one line per four to five cells of crack, never the
+//! Cells are grouped in 8 × 8-cell *blocks*. A block holds a short chain of *entries*, one per
+//! edge that passed through it: the edge's id and a 64-bit mask of the block's cells it passed
+//! through (bit `8·y + x` for the cell at `(x, y)` within the block). A cell's occupants are
+//! the ids of the entries whose mask has its bit. A flat directory of 64 × 64-cell *tiles* (4
+//! bytes per tile, allocated zeroed so the operating system maps its pages only where cracks
+//! go) points to each touched tile's table of 64 block heads, and the tables and entries are
+//! appended to two pools in the order the cracks reach them. Memory therefore grows with the
+//! length of crack drawn, not with the grid's area: 16 bytes per block an edge crosses plus
+//! 256 bytes per tile touched; an 8192² grid costs a 64 KiB directory and a few MiB, never the
 //! 256 MiB of a dense `u32` array. The pools and the directory are kept between runs by
-//! [`Fracturer`](crate::Fracturer); a reset clears exactly the directory entries in use and
-//! empties the pools.
+//! [`Fracturer`](crate::Fracturer); a reset clears exactly the directory entries in use.
 //!
-//! # Walking
+//! # Marking
 //!
-//! Each growing edge keeps an Amanatides–Woo DDA state and visits, in order, every cell it
-//! touches, one cell per sub-step. When
-//! an edge passes within rounding distance of a cell corner, it visits both side cells too,
-//! so two segments that cross always share a visited cell regardless of floating-point ties.
+//! [`Grid::mark_segment`] marks every cell a segment passes through or within a millionth of a
+//! cell of (so that floating-point ties at cell sides and corners never lose a cell), and
+//! reports the other edges it finds in those cells. Two segments that cross therefore always
+//! share a marked cell, whichever is marked first. The cells are found row by row across the
+//! segment's minor axis: within a row the cells form one run along the major axis, which is a
+//! contiguous range of mask bits per block, so a long segment costs a few operations per row
+//! and per block rather than per cell.
 
 use alloc::vec::Vec;
 
@@ -31,20 +36,45 @@ use glam::DVec2;
 
 use crate::math;
 
-/// log2 of the tile side in cells.
-pub(crate) const TILE_SHIFT: u32 = 4;
-/// Tile side in cells.
-pub(crate) const TILE: i32 = 1 << TILE_SHIFT;
-const TILE_MASK: i32 = TILE - 1;
-const TILE_CELLS: usize = (TILE * TILE) as usize;
-/// Tag bit of a cell value that indexes the overflow list instead of naming one edge.
-const OVERFLOW: u32 = 1 << 31;
-/// Ties between the next vertical and horizontal crossing closer than this (in cells of
-/// distance along the edge) visit both side cells: generous, since visiting an extra cell is
-/// harmless while missing one is not.
-const TRACER_TIE_CELLS: f64 = 1e-6;
+/// log2 of the block side in cells.
+const BLOCK_SHIFT: i32 = 3;
+/// log2 of the tile side in blocks.
+const TILE_SHIFT: i32 = 3;
+/// Blocks in a tile.
+const TILE_BLOCKS: usize = 1 << (2 * TILE_SHIFT);
+/// A segment marks every cell it passes within this many cells of: generous, since marking
+/// an extra cell is harmless while missing one is not.
+const TIE_CELLS: f64 = 1e-6;
+/// Fixed-point scale of [`Grid::raster`] (32.32).
+const FIXED_ONE: f64 = 4_294_967_296.0;
+/// Steeper than this (u per unit of v) a segment is treated as parallel to its major axis
+/// (keeps the fixed-point values far from overflow).
+const MAX_FIXED_SLOPE: f64 = 1_048_576.0;
 
-/// The cell geometry of a grid: where it is and how fine. Copy, so walks need no borrow.
+/// `ROW_RUNS[8·lo + hi]`: bits `lo..=hi` (0 where lo > hi), a run along one row of a block.
+const ROW_RUNS: [u64; 64] = runs(1);
+/// `COLUMN_RUNS[8·lo + hi]`: bits `8·lo ..= 8·hi` in steps of 8, a run along one column.
+const COLUMN_RUNS: [u64; 64] = runs(8);
+
+const fn runs(stride: u32) -> [u64; 64] {
+    let mut t = [0u64; 64];
+    let mut lo = 0;
+    while lo < 8 {
+        let mut hi = lo;
+        while hi < 8 {
+            let mut b = lo;
+            while b <= hi {
+                t[lo * 8 + hi] |= 1u64 << (b as u32 * stride);
+                b += 1;
+            }
+            hi += 1;
+        }
+        lo += 1;
+    }
+    t
+}
+
+/// The cell geometry of a grid: where it is and how fine.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Frame {
     origin: DVec2,
@@ -53,209 +83,48 @@ pub(crate) struct Frame {
     ny: i32,
 }
 
-impl Frame {
-    /// Whether cell `(cx, cy)` is in the grid.
-    #[inline(always)]
-    pub(crate) fn inside(&self, cx: i32, cy: i32) -> bool {
-        (cx as u32) < self.nx as u32 && (cy as u32) < self.ny as u32
-    }
-}
-
-#[inline(always)]
-/// (step, distance between crossings, distance to the first crossing) along one axis. The
-/// distance between crossings is finite (at most `f64::MAX`), so that the walk may multiply it
-/// by 0 without making a NaN.
-fn axis(g: f64, d: f64, c: i32) -> (i32, f64, f64) {
-    if d > 0.0 {
-        (1, (1.0 / d).min(f64::MAX), (f64::from(c) + 1.0 - g) / d)
-    } else if d < 0.0 {
-        (-1, (-1.0 / d).min(f64::MAX), (g - f64::from(c)) / -d)
-    } else {
-        (0, f64::MAX, f64::INFINITY)
-    }
-}
-
-/// The persistent DDA state of one growing edge: the cell holding its tip, and the distances
-/// along the edge (metres from its start) at which it next crosses a vertical and a horizontal
-/// cell boundary. Growing an edge continues its walk instead of restarting it.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Tracer {
-    pub(crate) cx: i32,
-    pub(crate) cy: i32,
-    sx: i32,
-    sy: i32,
-    tmx: f64,
-    tmy: f64,
-    tdx: f64,
-    tdy: f64,
-    tie: f64,
-    /// Pool index of the tip's cell.
-    pub(crate) cell: usize,
-    /// Block table of the tip cell's tile.
-    pub(crate) table: u32,
-}
-
-impl Tracer {
-    /// A tracer for an edge starting at `a` in unit direction `dir`.
-    pub(crate) fn new(frame: &Frame, a: DVec2, dir: DVec2) -> Self {
-        let g = (a - frame.origin) * frame.inv_cell;
-        let cell = 1.0 / frame.inv_cell;
-        let cx = math::floor(g.x) as i32;
-        let cy = math::floor(g.y) as i32;
-        let (sx, tdx, tmx) = axis(g.x, dir.x * frame.inv_cell, cx);
-        let (sy, tdy, tmy) = axis(g.y, dir.y * frame.inv_cell, cy);
-        Self {
-            cx,
-            cy,
-            sx,
-            sy,
-            tmx,
-            tmy,
-            tdx,
-            tdy,
-            tie: TRACER_TIE_CELLS * cell,
-            cell: usize::MAX,
-            table: 0,
-        }
-    }
-
-    /// The hot loop of crack growth: enters cell after cell while the next one starts at a
-    /// distance `<= target` and, measured from `len`, `<= stop`; marks every empty cell it
-    /// enters with edge `id` and returns at the first cell that is not plain (already
-    /// occupied, through a corner, or outside the grid) for the caller to handle. A step that
-    /// would leave the grid is not taken, so the tip cell is always inside.
-    #[inline(always)]
-    pub(crate) fn walk_until(
-        &mut self,
-        target: f64,
-        len: f64,
-        stop: f64,
-        frame: &Frame,
-        grid: &mut Grid,
-        id: u32,
-    ) -> Walk {
-        let me = id + 1;
-        loop {
-            let (tmx, tmy) = (self.tmx, self.tmy);
-            let at = if tmx < tmy { tmx } else { tmy };
-            if at > target || at - len > stop {
-                return Walk::Reached;
-            }
-            if (tmx - tmy).abs() <= self.tie {
-                return Walk::Corner;
-            }
-            // One step along x or y, without a branch on which: the choice is as good as
-            // random for a slanted crack, and a mispredicted branch per cell would cost more
-            // than the walk itself. Masks and a 0/1 factor select the axis; `d * 1 = d` and
-            // `t + d * 0 = t` exactly (the distances between crossings are finite), so the
-            // result is bit-identical to the branching form.
-            let x = tmx < tmy;
-            let mx = i32::from(x).wrapping_neg();
-            let (cx, cy) = (self.cx + (self.sx & mx), self.cy + (self.sy & !mx));
-            if !frame.inside(cx, cy) {
-                return Walk::Outside;
-            }
-            let xf = f64::from(u8::from(x));
-            self.tmx = tmx + self.tdx * xf;
-            self.tmy = tmy + self.tdy * (1.0 - xf);
-            let moved = (cx ^ self.cx) | (cy ^ self.cy);
-            let delta = (self.sx & mx) | ((4 * self.sy) & !mx);
-            self.cx = cx;
-            self.cy = cy;
-            if moved & !3 == 0 {
-                self.cell = self.cell.wrapping_add_signed(delta as isize);
-            } else if moved & !TILE_MASK == 0 {
-                self.cell = grid.index_in(self.table, cx, cy);
-            } else {
-                (self.table, self.cell) = grid.locate(cx, cy);
-            }
-            let v = grid.cells[self.cell];
-            if v == 0 {
-                grid.cells[self.cell] = me;
-            } else if v != me {
-                return Walk::Occupied(self.cell);
-            }
-        }
-    }
-
-    /// The step [`walk_until`](Self::walk_until) hands back at a cell corner (rare, so kept
-    /// out of the hot loop): through (or within rounding of) the corner, visiting both side
-    /// cells, then the diagonal one, which becomes the tip cell. Returns their pool indices in
-    /// that order (allocating on first touch), `None` for a cell outside the grid; a diagonal
-    /// cell outside ends the walk (the tip cell stays the last one inside).
-    #[cold]
-    #[inline(never)]
-    pub(crate) fn cross_corner(&mut self, frame: &Frame, grid: &mut Grid) -> [Option<usize>; 3] {
-        let side = [(self.cx + self.sx, self.cy), (self.cx, self.cy + self.sy)];
-        self.cx += self.sx;
-        self.cy += self.sy;
-        self.tmx += self.tdx;
-        self.tmy += self.tdy;
-        let [a, b] = side.map(|(x, y)| frame.inside(x, y).then(|| grid.cell_index(x, y)));
-        let diagonal = frame.inside(self.cx, self.cy).then(|| {
-            (self.table, self.cell) = grid.locate(self.cx, self.cy);
-            self.cell
-        });
-        [a, b, diagonal]
-    }
-}
-
-/// Why [`Tracer::walk_until`] returned.
+/// One edge's cells in one block: its id, the mask of the block's cells it passed through, and
+/// the next entry of the block's chain (pool index + 1, 0 at the end).
 #[derive(Debug, Clone, Copy)]
-pub(crate) enum Walk {
-    /// The next cell starts beyond the target or the stop distance.
-    Reached,
-    /// The next step passes through a cell corner: take it with [`Tracer::cross_corner`].
-    Corner,
-    /// The next cell is outside the grid.
-    Outside,
-    /// The tip entered cell `.0` (pool index), which holds other edges; not marked yet.
-    Occupied(usize),
+struct Entry {
+    mask: u64,
+    id: u32,
+    next: u32,
 }
 
-/// The sparse tiled grid of edge ids.
-///
-/// Two levels of indirection, both allocated on first touch in a run: a flat directory of
-/// 16 × 16-cell tiles points to a tile's *block table* (16 `u32`, one per 4 × 4-cell block),
-/// which points to the block's *line* (16 cells, one 64-byte cache line). Lines and tables are
-/// appended to their pools in the order the cracks reach them, so the memory a pattern touches
-/// is contiguous and proportional to the crack length (a few MiB even on an 8192² grid), which
-/// keeps it in the cache and the TLB.
+/// The sparse grid of edge ids.
 #[derive(Debug, Default)]
 pub(crate) struct Grid {
     frame: Option<Frame>,
-    /// Groups of 4 × 4 tiles along x.
-    groups_x: i32,
-    /// One entry per tile: block-table index + 1, 0 where untouched. Stored as groups of
-    /// 4 × 4 tiles, one 64-byte line each, so a crack crossing tiles stays in one line of the
-    /// directory for several of them.
+    /// Tiles along x.
+    tiles_x: i32,
+    /// One entry per tile: table index + 1, 0 where untouched.
     directory: Vec<u32>,
-    /// The directory entry of each block table, to reset exactly the entries in use.
+    /// The directory entry of each table, to reset exactly the entries in use.
     table_tiles: Vec<u32>,
-    /// Block tables, 16 per tile in use: line index + 1 per block, 0 where none.
+    /// Block heads, 64 per tile in use: entry index + 1, 0 where no edge passed.
     tables: Vec<u32>,
-    /// Cell lines, 16 cells (4 × 4) per block in use: edge id + 1, 0 = empty, or a tagged
-    /// overflow-list index.
-    cells: Vec<u32>,
-    /// Overflow chunks: three edge ids + 1 (0 = free) and the next chunk + 1 (0 = end).
-    chunks: Vec<[u32; 4]>,
+    /// Block entries.
+    entries: Vec<Entry>,
 }
-
-/// Cells in a 4 × 4 block (one line).
-const LINE: usize = 16;
-/// Blocks in a tile.
-const BLOCKS: usize = (TILE_CELLS) / LINE;
 
 /// What a grid costs in memory.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct GridMemory {
     /// Cells along x and y, including the one-cell margin on every side.
     pub cells: (u32, u32),
-    /// 16 × 16-cell tiles the cracks touched (each has a 64-byte block table).
+    /// 64 × 64-cell tiles the cracks touched (each has a 256-byte table of block heads).
     pub tiles: usize,
-    /// Bytes in use: the tile directory, the block tables, the cell lines (64 bytes per
-    /// 4 × 4-cell block touched) and the overflow lists.
+    /// Bytes in use: the tile directory, the block tables and the block entries (16 bytes
+    /// per edge per 8 × 8-cell block it crossed).
     pub bytes: usize,
+}
+
+/// `floor(x)` clamped to `[0, n − 1]` (NaN gives 0).
+#[inline(always)]
+fn cell_of(x: f64, n: i32) -> i32 {
+    // Truncation is floor for the non-negative values left after the clamp.
+    x.max(0.0).min(f64::from(n - 1)) as i32
 }
 
 impl Grid {
@@ -266,10 +135,10 @@ impl Grid {
         let cell = size.x.max(size.y) / f64::from(resolution);
         let nx = (math::ceil(size.x / cell) as i32).max(1) + 2;
         let ny = (math::ceil(size.y / cell) as i32).max(1) + 2;
-        let tiles_x = (nx + TILE - 1) >> TILE_SHIFT;
-        let tiles_y = (ny + TILE - 1) >> TILE_SHIFT;
-        let (groups_x, groups_y) = ((tiles_x + 3) >> 2, (tiles_y + 3) >> 2);
-        let n_entries = (groups_x * groups_y * 16) as usize;
+        let span = BLOCK_SHIFT + TILE_SHIFT;
+        let tiles_x = (nx + (1 << span) - 1) >> span;
+        let tiles_y = (ny + (1 << span) - 1) >> span;
+        let n_entries = (tiles_x * tiles_y) as usize;
         if self.directory.len() == n_entries {
             for &t in &self.table_tiles {
                 self.directory[t as usize] = 0;
@@ -280,9 +149,8 @@ impl Grid {
         }
         self.table_tiles.clear();
         self.tables.clear();
-        self.cells.clear();
-        self.chunks.clear();
-        self.groups_x = groups_x;
+        self.entries.clear();
+        self.tiles_x = tiles_x;
         self.frame = Some(Frame {
             origin: lo - DVec2::splat(cell),
             inv_cell: 1.0 / cell,
@@ -303,245 +171,394 @@ impl Grid {
         let f = self.frame();
         GridMemory {
             cells: (f.nx as u32, f.ny as u32),
-            tiles: self.tables.len() / BLOCKS,
+            tiles: self.tables.len() / TILE_BLOCKS,
             bytes: self.directory.len() * 4
                 + self.table_tiles.len() * 4
                 + self.tables.len() * 4
-                + self.cells.len() * 4
-                + self.chunks.len() * 16,
+                + self.entries.len() * 16,
         }
     }
 
-    /// The pool index of cell `(cx, cy)`, allocating its tile's block table and its block's
-    /// line on first touch. Stays valid until the next [`reset`](Self::reset).
-    #[inline(always)]
-    pub(crate) fn cell_index(&mut self, cx: i32, cy: i32) -> usize {
-        self.locate(cx, cy).1
+    /// Marks, with edge `id`, every cell that the segment from `p` to `q` (metres) passes
+    /// through or within [`TIE_CELLS`] of, and appends to `found` the other edges already in
+    /// those cells (an edge may be appended more than once). Cells outside the grid are
+    /// skipped.
+    pub(crate) fn mark_segment(&mut self, p: DVec2, q: DVec2, id: u32, found: &mut Vec<u32>) {
+        let f = self.frame();
+        let a = (p - f.origin) * f.inv_cell;
+        let b = (q - f.origin) * f.inv_cell;
+        let d = b - a;
+        if d.x.abs() >= d.y.abs() {
+            self.raster::<false>([a.x, a.y, b.x, b.y], [f.nx, f.ny], id, found);
+        } else {
+            self.raster::<true>([a.y, a.x, b.y, b.x], [f.ny, f.nx], id, found);
+        }
     }
 
-    /// The block table of the tile of cell `(cx, cy)` and the cell's pool index (allocating
-    /// both on first touch).
+    /// [`mark_segment`](Self::mark_segment) in (major, minor) cell coordinates: `[u0, v0, u1,
+    /// v1]` with |u1 − u0| ≥ |v1 − v0|, `n` = cells along (u, v). `SWAP`: u is y.
+    ///
+    /// The segment's cells are taken *line by line* across its minor axis: line `r` (a row of
+    /// cells when u is x, a column when u is y) is crossed, with the margin E, over
+    /// u ∈ [ua, ua + span], and its cells from floor(ua − E) to floor(ua + span + E) form one
+    /// run. Successive lines come in the order of increasing u, so their runs move along the
+    /// segment by whole blocks: two block masks (the current block along u and the one before
+    /// it) collect the runs of the current band of 8 lines, and are handed to
+    /// [`flush`](Self::flush) when the band or the block changes. ua steps by a constant per
+    /// line in 32.32 fixed point, restarted from the exact value in every band (so its error
+    /// stays below 1e-8 cells, far inside E).
     #[inline(always)]
-    pub(crate) fn locate(&mut self, cx: i32, cy: i32) -> (u32, usize) {
-        let (tx, ty) = (cx >> TILE_SHIFT, cy >> TILE_SHIFT);
-        let t =
-            ((((ty >> 2) * self.groups_x + (tx >> 2)) << 4) | ((ty & 3) << 2) | (tx & 3)) as usize;
+    fn raster<const SWAP: bool>(
+        &mut self,
+        s: [f64; 4],
+        n: [i32; 2],
+        id: u32,
+        found: &mut Vec<u32>,
+    ) {
+        const E: f64 = TIE_CELLS;
+        let [u0, v0, u1, v1] = if s[0] <= s[2] {
+            s
+        } else {
+            [s[2], s[3], s[0], s[1]]
+        };
+        let rising = v1 >= v0;
+        let (v_lo, v_hi) = if rising { (v0, v1) } else { (v1, v0) };
+        let (nu, nv) = (f64::from(n[0]), f64::from(n[1]));
+        // Nothing inside the grid (also catches NaN coordinates).
+        if !(u1 + E >= 0.0 && u0 - E < nu && v_hi + E >= 0.0 && v_lo - E < nv) {
+            return;
+        }
+        let (r0, r1) = (cell_of(v_lo - E, n[1]), cell_of(v_hi + E, n[1]));
+        let (c_lo, c_hi) = (cell_of(u0 - E, n[0]), cell_of(u1 + E, n[0]));
+        // u per unit of v (at least 1, since u is the major axis).
+        let w = ((u1 - u0) / (v1 - v0)).abs();
+        let count = r1 - r0;
+        if w.is_nan() || w > MAX_FIXED_SLOPE {
+            // Parallel to u, or nearly: every line's run is the whole u range.
+            for r in r0..=r1 {
+                let shift = if SWAP { r & 7 } else { 8 * (r & 7) };
+                self.mark_run::<SWAP>(r >> BLOCK_SHIFT, shift, c_lo, c_hi, id, found);
+            }
+            return;
+        }
+        // Line k (the k-th in the order of increasing u) is entered at ua = base + k·w.
+        let base = if rising {
+            u0 + (f64::from(r0) - E - v0) * w
+        } else {
+            u0 + (v0 - f64::from(r1) - 1.0 - E) * w
+        };
+        let fixed = |x: f64| (x * FIXED_ONE) as i64;
+        let step = fixed(w);
+        let span = fixed((1.0 + 2.0 * E) * w + 2.0 * E);
+        let runs = if SWAP { &COLUMN_RUNS } else { &ROW_RUNS };
+        let mut k = 0;
+        // Band by band (8 lines), each started from the exact ua in fixed point.
+        while k <= count {
+            let r = if rising { r0 + k } else { r1 - k };
+            let band = r >> BLOCK_SHIFT;
+            let in_band = if rising { 7 - (r & 7) } else { r & 7 }.min(count - k) + 1;
+            let mut u = fixed(base + f64::from(k) * w - E);
+            k += in_band;
+            let mut ly = r & 7;
+            let dly = if rising { 1 } else { -1 };
+            let mut b_cur = i32::MIN;
+            let (mut cur, mut prev) = (0u64, 0u64);
+            for _ in 0..in_band {
+                let lo = ((u >> 32) as i32).max(c_lo);
+                let hi = (((u + span) >> 32) as i32).min(c_hi);
+                u += step;
+                let shift = if SWAP { ly } else { 8 * ly };
+                ly += dly;
+                if lo > hi {
+                    continue;
+                }
+                if hi - lo >= 8 {
+                    self.mark_run::<SWAP>(band, shift, lo, hi, id, found);
+                    continue;
+                }
+                let (bl, bh) = (lo >> BLOCK_SHIFT, hi >> BLOCK_SHIFT);
+                if bh != b_cur {
+                    // Along the segment, a new block: hand over the one before the current.
+                    if bh == b_cur + 1 {
+                        self.flush2::<SWAP>(band, b_cur, 0, prev, id, found);
+                        prev = cur;
+                    } else {
+                        self.flush2::<SWAP>(band, b_cur, cur, prev, id, found);
+                        prev = 0;
+                    }
+                    cur = 0;
+                    b_cur = bh;
+                }
+                let (l, h) = ((lo & 7) as usize, (hi & 7) as usize);
+                if bl == bh {
+                    cur |= runs[l * 8 + h] << shift;
+                } else {
+                    prev |= runs[l * 8 + 7] << shift;
+                    cur |= runs[h] << shift;
+                }
+            }
+            self.flush2::<SWAP>(band, b_cur, cur, prev, id, found);
+        }
+    }
+
+    /// Flushes the two block masks of [`raster`](Self::raster): `cur` of block `b_cur` along u
+    /// and `prev` of the block before it, in the band of lines `band`.
+    #[inline(always)]
+    fn flush2<const SWAP: bool>(
+        &mut self,
+        band: i32,
+        b_cur: i32,
+        cur: u64,
+        prev: u64,
+        id: u32,
+        found: &mut Vec<u32>,
+    ) {
+        let key = |b: i32| if SWAP { (band, b) } else { (b, band) };
+        if prev != 0 {
+            self.flush(key(b_cur - 1), prev, id, found);
+        }
+        if cur != 0 {
+            self.flush(key(b_cur), cur, id, found);
+        }
+    }
+
+    /// Marks the run of cells `lo..=hi` along u (any length) on the line at `shift` in band
+    /// `band`, block by block.
+    #[cold]
+    #[inline(never)]
+    fn mark_run<const SWAP: bool>(
+        &mut self,
+        band: i32,
+        shift: i32,
+        lo: i32,
+        hi: i32,
+        id: u32,
+        found: &mut Vec<u32>,
+    ) {
+        let runs = if SWAP { &COLUMN_RUNS } else { &ROW_RUNS };
+        let mut c = lo;
+        while c <= hi {
+            let b = c >> BLOCK_SHIFT;
+            let end = hi.min((b << BLOCK_SHIFT) | 7);
+            let bits = runs[((c & 7) * 8 + (end & 7)) as usize] << shift;
+            self.flush(if SWAP { (band, b) } else { (b, band) }, bits, id, found);
+            c = end + 1;
+        }
+    }
+
+    /// Adds the cells `bits` of block `(bx, by)` to edge `id`'s entry there (creating it) and
+    /// appends the other edges sharing any of those cells to `found`.
+    #[inline(never)]
+    fn flush(&mut self, (bx, by): (i32, i32), bits: u64, id: u32, found: &mut Vec<u32>) {
+        let t = ((by >> TILE_SHIFT) * self.tiles_x + (bx >> TILE_SHIFT)) as usize;
         let d = self.directory[t];
         let table = if d != 0 {
             d - 1
         } else {
             self.allocate_table(t)
         };
-        (table, self.index_in(table, cx, cy))
-    }
-
-    /// The pool index of cell `(cx, cy)` of the tile whose block table is `table` (allocating
-    /// the cell's line on first touch).
-    #[inline(always)]
-    pub(crate) fn index_in(&mut self, table: u32, cx: i32, cy: i32) -> usize {
-        let (lx, ly) = (cx & TILE_MASK, cy & TILE_MASK);
-        let block = (((ly >> 2) << (TILE_SHIFT - 2)) | (lx >> 2)) as usize;
-        let entry = table as usize * BLOCKS + block;
-        let mut line = self.tables[entry] as usize;
-        if line == 0 {
-            line = self.allocate_line();
-            self.tables[entry] = line as u32;
+        let slot = table as usize * TILE_BLOCKS + (((by & 7) << TILE_SHIFT) | (bx & 7)) as usize;
+        let head = self.tables[slot];
+        let mut i = head;
+        let mut mine = false;
+        while i != 0 {
+            let e = &mut self.entries[i as usize - 1];
+            if e.id == id {
+                e.mask |= bits;
+                mine = true;
+            } else if e.mask & bits != 0 {
+                found.push(e.id);
+            }
+            i = e.next;
         }
-        (line - 1) * LINE + (((ly & 3) << 2) | (lx & 3)) as usize
+        if !mine {
+            self.entries.push(Entry {
+                mask: bits,
+                id,
+                next: head,
+            });
+            self.tables[slot] = self.entries.len() as u32;
+        }
     }
 
     #[cold]
     #[inline(never)]
     fn allocate_table(&mut self, t: usize) -> u32 {
-        let table = (self.tables.len() / BLOCKS) as u32;
-        self.tables.extend_from_slice(&[0; BLOCKS]);
+        let table = (self.tables.len() / TILE_BLOCKS) as u32;
+        self.tables.extend_from_slice(&[0; TILE_BLOCKS]);
         self.directory[t] = table + 1;
         self.table_tiles.push(t as u32);
         table
     }
 
-    #[inline(always)]
-    fn allocate_line(&mut self) -> usize {
-        self.cells.extend_from_slice(&[0; LINE]);
-        self.cells.len() / LINE
-    }
-
-    /// Marks cell `(cx, cy)` as crossed by edge `id` and returns what it held before:
-    /// [`Occupants::None`] when empty or only `id`, otherwise the other occupants.
+    /// The edge ids in cell `(cx, cy)`, in no particular order.
     #[cfg(test)]
-    pub(crate) fn mark(&mut self, cx: i32, cy: i32, id: u32) -> Occupants {
-        let i = self.cell_index(cx, cy);
-        self.mark_at(i, id)
-    }
-
-    /// [`mark`](Self::mark) by pool index.
-    #[inline(always)]
-    pub(crate) fn mark_at(&mut self, i: usize, id: u32) -> Occupants {
-        let v = self.cells[i];
-        let me = id + 1;
-        if v == 0 {
-            self.cells[i] = me;
-            Occupants::None
-        } else if v == me {
-            Occupants::None
-        } else if v & OVERFLOW == 0 {
-            let c = self.chunks.len() as u32;
-            self.chunks.push([v, me, 0, 0]);
-            self.cells[i] = OVERFLOW | c;
-            Occupants::One(v - 1)
-        } else {
-            self.mark_overflow(v & !OVERFLOW, me);
-            Occupants::Many(v & !OVERFLOW)
-        }
-    }
-
-    fn mark_overflow(&mut self, mut c: u32, me: u32) {
-        loop {
-            let chunk = &mut self.chunks[c as usize];
-            for slot in &mut chunk[..3] {
-                if *slot == me {
-                    return;
-                }
-                if *slot == 0 {
-                    *slot = me;
-                    return;
-                }
-            }
-            if chunk[3] == 0 {
-                let n = self.chunks.len() as u32;
-                self.chunks[c as usize][3] = n + 1;
-                self.chunks.push([me, 0, 0, 0]);
-                return;
-            }
-            c = chunk[3] - 1;
-        }
-    }
-
-    /// Whether cell `i` holds nothing but (maybe) edge `id`.
-    #[inline(always)]
-    pub(crate) fn is_plain(&self, i: usize, id: u32) -> bool {
-        let v = self.cells[i];
-        v == 0 || v == id + 1
-    }
-
-    /// What cell `i` holds besides edge `id`, without marking it.
-    #[inline(always)]
-    pub(crate) fn peek(&self, i: usize, id: u32) -> Occupants {
-        let v = self.cells[i];
-        if v == 0 || v == id + 1 {
-            Occupants::None
-        } else if v & OVERFLOW == 0 {
-            Occupants::One(v - 1)
-        } else {
-            Occupants::Many(v & !OVERFLOW)
-        }
-    }
-
-    /// Calls `f` with every edge id in overflow list `c`.
-    #[inline]
-    pub(crate) fn for_each_in(&self, mut c: u32, mut f: impl FnMut(u32)) {
-        loop {
-            let chunk = &self.chunks[c as usize];
-            for &slot in &chunk[..3] {
-                if slot != 0 {
-                    f(slot - 1);
-                }
-            }
-            if chunk[3] == 0 {
-                return;
-            }
-            c = chunk[3] - 1;
-        }
-    }
-
-    /// The edge ids in cell `(cx, cy)`, for tests.
-    #[cfg(test)]
-    pub(crate) fn occupants(&mut self, cx: i32, cy: i32) -> Vec<u32> {
-        let i = self.cell_index(cx, cy);
-        let v = self.cells[i];
+    pub(crate) fn occupants(&self, cx: i32, cy: i32) -> Vec<u32> {
+        let (bx, by) = (cx >> BLOCK_SHIFT, cy >> BLOCK_SHIFT);
+        let t = ((by >> TILE_SHIFT) * self.tiles_x + (bx >> TILE_SHIFT)) as usize;
         let mut out = Vec::new();
-        if v == 0 {
-        } else if v & OVERFLOW == 0 {
-            out.push(v - 1);
-        } else {
-            self.for_each_in(v & !OVERFLOW, |id| out.push(id));
+        let d = self.directory[t];
+        if d == 0 {
+            return out;
+        }
+        let slot = (d - 1) as usize * TILE_BLOCKS + (((by & 7) << TILE_SHIFT) | (bx & 7)) as usize;
+        let bit = 1u64 << (((cy & 7) << 3) | (cx & 7));
+        let mut i = self.tables[slot];
+        while i != 0 {
+            let e = self.entries[i as usize - 1];
+            if e.mask & bit != 0 {
+                out.push(e.id);
+            }
+            i = e.next;
         }
         out
     }
-}
-
-/// What a cell held before [`Grid::mark`].
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Occupants {
-    /// Nothing but (maybe) the marking edge.
-    None,
-    /// One other edge.
-    One(u32),
-    /// An overflow list (which may include the marking edge).
-    Many(u32),
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn a_walk_through_a_corner_visits_both_side_cells() {
-        let mut g = Grid::default();
-        // Cells of 1 m over [0, 10]², origin at (-1, -1) (the one-cell margin).
-        g.reset(DVec2::ZERO, DVec2::splat(10.0), 10);
-        let frame = g.frame();
-        let dir = DVec2::ONE.normalize();
-        // From the middle of cell (1, 1) through the corners at (2, 2) and (3, 3).
-        let mut tr = Tracer::new(&frame, DVec2::splat(0.5), dir);
-        (tr.table, tr.cell) = g.locate(tr.cx, tr.cy);
-        let mut cells = vec![(tr.cx, tr.cy)];
-        let len = 2.0 * core::f64::consts::SQRT_2;
-        loop {
-            match tr.walk_until(len, 0.0, f64::INFINITY, &frame, &mut g, 0) {
-                Walk::Corner => {
-                    let side = [(tr.cx + tr.sx, tr.cy), (tr.cx, tr.cy + tr.sy)];
-                    let entered = tr.cross_corner(&frame, &mut g);
-                    assert!(entered.iter().all(Option::is_some), "{entered:?}");
-                    cells.extend(side);
-                    cells.push((tr.cx, tr.cy));
+    /// Cells of a 1 m grid over [0, 20]² (origin at (−1, −1), the margin) that the segment
+    /// [p, q] passes through, by dense sampling: every cell containing a sample, and both
+    /// cells at a sample lying (to 1e-9) on a cell side.
+    fn sampled(p: DVec2, q: DVec2) -> Vec<(i32, i32)> {
+        let mut out = Vec::new();
+        let n = 20_000;
+        for k in 0..=n {
+            let g = p + (q - p) * (f64::from(k) / f64::from(n)) + DVec2::ONE;
+            for dx in [-1e-9, 0.0, 1e-9] {
+                for dy in [-1e-9, 0.0, 1e-9] {
+                    let c = ((g.x + dx).floor() as i32, (g.y + dy).floor() as i32);
+                    if !out.contains(&c) {
+                        out.push(c);
+                    }
                 }
-                Walk::Reached => break,
-                other => panic!("{other:?}"),
             }
         }
-        assert_eq!(
-            cells,
-            [(1, 1), (2, 1), (1, 2), (2, 2), (3, 2), (2, 3), (3, 3)]
-        );
-        // A plain walk marks every cell it enters.
-        let mut tr = Tracer::new(&frame, DVec2::new(0.5, 0.25), DVec2::X);
-        (tr.table, tr.cell) = g.locate(tr.cx, tr.cy);
-        assert!(matches!(
-            tr.walk_until(3.0, 0.0, f64::INFINITY, &frame, &mut g, 5),
-            Walk::Reached
-        ));
-        for cx in 2..=4 {
-            assert_eq!(g.occupants(cx, 1), [5], "cell ({cx}, 1)");
+        out
+    }
+
+    fn grid() -> Grid {
+        let mut g = Grid::default();
+        assert_eq!(g.reset(DVec2::ZERO, DVec2::splat(20.0), 20), 1.0);
+        g
+    }
+
+    /// Whether the segment [p, q] meets the box [lo, hi] (Liang–Barsky clipping).
+    fn meets(p: DVec2, q: DVec2, lo: DVec2, hi: DVec2) -> bool {
+        let d = q - p;
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for (pk, dk, l, h) in [(p.x, d.x, lo.x, hi.x), (p.y, d.y, lo.y, hi.y)] {
+            if dk == 0.0 {
+                if pk < l || pk > h {
+                    return false;
+                }
+                continue;
+            }
+            let (a, b) = ((l - pk) / dk, (h - pk) / dk);
+            t0 = t0.max(a.min(b));
+            t1 = t1.min(a.max(b));
         }
-        assert!(g.occupants(5, 1).is_empty());
+        t0 <= t1
     }
 
     #[test]
-    fn cells_remember_every_edge() {
-        let mut g = Grid::default();
-        g.reset(DVec2::ZERO, DVec2::ONE, 64);
-        assert!(matches!(g.mark(3, 3, 7), Occupants::None));
-        assert!(matches!(g.mark(3, 3, 7), Occupants::None));
-        assert!(matches!(g.mark(3, 3, 9), Occupants::One(7)));
-        for id in 10..20 {
-            assert!(matches!(g.mark(3, 3, id), Occupants::Many(_)));
+    fn a_segment_marks_every_cell_it_touches_and_no_other() {
+        let mut rng = crate::rng::PatternRng::new(7);
+        for case in 0..400 {
+            let mut g = grid();
+            let mut pt = || DVec2::new(rng.unit() * 18.0 + 0.5, rng.unit() * 18.0 + 0.5);
+            let (mut p, mut q) = (pt(), pt());
+            // Axis-parallel, diagonal and corner-to-corner segments too (whole metres are
+            // cell corners).
+            match case % 5 {
+                1 => q.y = p.y,
+                2 => q.x = p.x,
+                3 => q = p + DVec2::splat((q.x - p.x).abs().min(19.0 - p.x.max(p.y))),
+                4 => (p, q) = (p.floor(), q.floor()),
+                _ => {}
+            }
+            let mut found = Vec::new();
+            g.mark_segment(p, q, 3, &mut found);
+            assert!(found.is_empty());
+            let want = sampled(p, q);
+            for &(cx, cy) in &want {
+                assert_eq!(g.occupants(cx, cy), [3], "{p} {q}: cell ({cx}, {cy})");
+            }
+            // Every marked cell is within 1e-5 cells of the segment.
+            for cx in 0..22 {
+                for cy in 0..22 {
+                    let lo = DVec2::new(f64::from(cx), f64::from(cy)) - DVec2::ONE;
+                    let near = meets(p, q, lo - 1e-5, lo + 1.0 + 1e-5);
+                    let marked = !g.occupants(cx, cy).is_empty();
+                    assert!(
+                        near || !marked,
+                        "{p} {q}: cell ({cx}, {cy}) marked, not touched"
+                    );
+                    // And every cell the segment really passes through (not only near a
+                    // side) is marked.
+                    let inside = meets(p, q, lo + 1e-7, lo + 1.0 - 1e-7);
+                    assert!(marked || !inside, "{p} {q}: cell ({cx}, {cy}) missed");
+                }
+            }
         }
-        let mut all = g.occupants(3, 3);
+    }
+
+    #[test]
+    fn crossing_segments_find_each_other() {
+        let mut rng = crate::rng::PatternRng::new(11);
+        let mut crossings = 0;
+        for _ in 0..2000 {
+            let mut pt = || DVec2::new(rng.unit() * 18.0, rng.unit() * 18.0);
+            let (a, b, c, d) = (pt(), pt(), pt(), pt());
+            let r = b - a;
+            let s = d - c;
+            let den = crate::geom::cross(r, s);
+            let t = crate::geom::cross(c - a, s) / den;
+            let u = crate::geom::cross(c - a, r) / den;
+            if !((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)) {
+                continue;
+            }
+            crossings += 1;
+            let mut g = grid();
+            let mut found = Vec::new();
+            g.mark_segment(a, b, 1, &mut found);
+            g.mark_segment(c, d, 2, &mut found);
+            assert!(found.contains(&1), "{a} {b} × {c} {d}");
+        }
+        assert!(crossings > 300, "{crossings}");
+        // Through a shared cell corner exactly.
+        let mut g = grid();
+        let mut found = Vec::new();
+        g.mark_segment(DVec2::new(2.0, 2.0), DVec2::new(6.0, 6.0), 1, &mut found);
+        g.mark_segment(DVec2::new(2.0, 6.0), DVec2::new(6.0, 2.0), 2, &mut found);
+        assert_eq!(found.first(), Some(&1));
+    }
+
+    #[test]
+    fn cells_remember_every_edge_and_reset_forgets() {
+        let mut g = grid();
+        let mut found = Vec::new();
+        for id in 0..12 {
+            g.mark_segment(DVec2::new(3.2, 3.5), DVec2::new(3.7, 3.5), id, &mut found);
+        }
+        let mut all = g.occupants(4, 4);
         all.sort_unstable();
-        assert_eq!(all, [7, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19]);
+        assert_eq!(all, (0..12).collect::<Vec<_>>());
+        assert_eq!(found.len(), 66, "each new edge reports every earlier one");
         assert_eq!(g.memory().tiles, 1);
-        g.reset(DVec2::ZERO, DVec2::ONE, 64);
-        assert!(g.occupants(3, 3).is_empty());
+        // Outside the grid: nothing marked, nothing found.
+        found.clear();
+        g.mark_segment(
+            DVec2::new(-5.0, -5.0),
+            DVec2::new(-3.0, 30.0),
+            20,
+            &mut found,
+        );
+        assert!(found.is_empty());
+        g.reset(DVec2::ZERO, DVec2::splat(20.0), 20);
+        assert!(g.occupants(4, 4).is_empty());
+        assert_eq!(g.memory().tiles, 0);
     }
 }

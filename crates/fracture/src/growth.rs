@@ -16,17 +16,34 @@
 //!
 //! Growth ends when no edge propagates, or at a safety cap.
 //!
-//! # Sub-steps and collisions
+//! # Time and collisions
 //!
-//! A round's growth of a_c is split into slices of at most [`SYNC_CELLS`] cells, interleaved
-//! over all propagating edges, so fronts stay synchronous to within a few cells whatever a_c is.
-//! Within a slice an edge walks the occupancy grid cell by cell (sub-steps of one cell), marking
-//! each cell with its id. A cell already holding other edges yields candidates, and the exact
-//! hit point is the segment intersection with the nearest candidate; the walk stops once no
-//! later cell can hold a nearer hit. The colliding edge (only that one) ends exactly on the
-//! hit edge: the hit point is snapped onto the hit segment and becomes one shared vertex of
-//! both, a split point of the hit edge. The outline's sides are edges of the same grid, so an
-//! edge reaching the outline ends exactly on it.
+//! Growth runs in continuous time: every propagating tip advances at the same speed, one metre
+//! of crack per metre of *growth time* τ. Round 0 is τ ∈ [0, a_c/2] and round r ≥ 1 is
+//! τ ∈ (a_c/2 + (r − 1)·a_c, a_c/2 + r·a_c], so the fronts are exactly synchronous whatever
+//! a_c and the grid are, and no sub-step can skip a collision: the grid only has to find the
+//! pairs of edges that may meet, and the exact segment geometry says where and when.
+//!
+//! Each propagating edge is marked in the occupancy grid ([`grid`](crate::grid)) ahead of its
+//! tip: at the start of every round, an edge whose marked part ends before its tip's position
+//! at the end of the round marks the next stretch of its ray (up to that position plus
+//! max([`AHEAD_CELLS`] cells, [`AHEAD_ROUNDS`] · a_c)). Marking a stretch reports the other
+//! edges already in its cells; for each, the exact crossing of the two marked parts gives the
+//! times at which the two tips reach it, and the tip that gets there later is scheduled to run
+//! into the other then. Scheduled collisions run in time order (ties: the lower victim id
+//! first); one counts only if its victim still propagates and the other edge really reached the
+//! crossing (it may have ended before: the cells it marked beyond its end are ignored).
+//! Whatever the stretch length, every pair of edges that meet shares a marked cell before the
+//! later one arrives, so the pattern does not depend on it (a test checks this), only the work
+//! does.
+//!
+//! Only the colliding edge terminates, exactly on the hit edge: the hit point is snapped onto
+//! the hit segment and becomes one shared vertex of both, a split point of the hit edge. The
+//! outline's sides are edges of the same grid, there from the start, so an edge reaching the
+//! outline ends exactly on it. Forks happen at the ends of rounds and wiggles at their starts,
+//! after every collision up to then. A child is never tested against its parent or its sibling
+//! (straight rays from a common point do not meet again), and a touch at an edge's own start
+//! vertex is where it was born, not a collision.
 //!
 //! # Random draws
 //!
@@ -39,20 +56,21 @@
 //!
 //! [`ForkChoice::Random`]: crate::ForkChoice::Random
 
-use alloc::collections::VecDeque;
+use alloc::collections::{BinaryHeap, VecDeque};
 use alloc::vec::Vec;
 
 use glam::DVec2;
 
 use crate::geom::{cross, rotate, unit_at};
-use crate::grid::{Frame, Grid, GridMemory, Occupants, Tracer, Walk};
+use crate::grid::{Grid, GridMemory};
 use crate::outline::Outline;
 use crate::params::{ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG};
 use crate::rng::PatternRng;
 
-/// Fronts are synchronised every this many cells of growth (a round's a_c is cut into slices
-/// no longer than this).
-pub const SYNC_CELLS: f64 = 8.0;
+/// An edge marks the grid at least this many cells ahead of its tip at a time.
+pub const AHEAD_CELLS: f64 = 16.0;
+/// An edge marks the grid at least this many rounds of growth ahead of its tip at a time.
+pub const AHEAD_ROUNDS: f64 = 12.0;
 
 pub(crate) const NONE: u32 = u32::MAX;
 
@@ -131,30 +149,363 @@ pub(crate) struct Split {
     pub(crate) dist: f64,
     pub(crate) v: u32,
 }
-
-/// A propagating crack tip: the edge it is growing now, and that edge's growth state, kept
-/// together (and apart from the finished edges) so a round walks compact memory.
+/// A propagating crack tip: the edge it is growing now.
 #[derive(Debug, Clone, Copy)]
 struct Branch {
     edge: u32,
     tree: u32,
     alive: bool,
     fresh: bool,
-    grow: Growth,
 }
 
-/// The growth state of one edge.
+/// What the other edges need to know of an edge during growth (indexed by edge id, outline
+/// sides included): its ray, its schedule and how far it got.
 #[derive(Debug, Clone, Copy)]
-struct Growth {
+struct Ray {
     a: DVec2,
     dir: DVec2,
-    /// Length so far, metres.
-    len: f64,
-    /// Length at the start of the current round.
-    base: f64,
+    /// The growth time at which the tip is at `a` (−∞ for outline sides): the tip reaches
+    /// length s at time `birth + s`.
+    birth: f64,
+    /// Length marked in the grid.
+    marked: f64,
+    /// Final length; +∞ while the edge propagates.
+    end_len: f64,
     parent: u32,
     sibling: u32,
-    tracer: Tracer,
+}
+
+/// A scheduled collision: at growth time `t`, edge `victim` runs into edge `other`, at
+/// distances `s_victim` and `s_other` along them.
+#[derive(Debug, Clone, Copy)]
+struct Event {
+    t: f64,
+    victim: u32,
+    other: u32,
+    s_other: f64,
+    s_victim: f64,
+}
+
+impl PartialEq for Event {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == core::cmp::Ordering::Equal
+    }
+}
+impl Eq for Event {}
+impl PartialOrd for Event {
+    fn partial_cmp(&self, o: &Self) -> Option<core::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Event {
+    /// Reversed (the earliest first out of `BinaryHeap`, a max-heap): by time, then victim,
+    /// then other edge, so equal times run in a fixed order.
+    fn cmp(&self, o: &Self) -> core::cmp::Ordering {
+        o.t.total_cmp(&self.t)
+            .then(o.victim.cmp(&self.victim))
+            .then(o.other.cmp(&self.other))
+            .then(o.s_other.total_cmp(&self.s_other))
+    }
+}
+
+struct Run<'a> {
+    grid: &'a mut Grid,
+    edges: Vec<Edge>,
+    rays: Vec<Ray>,
+    /// Branch index of each crack edge ([`NONE`] for outline sides).
+    branch_of: Vec<u32>,
+    events: BinaryHeap<Event>,
+    /// Propagating edges by the round at whose start their marked part runs out: a ring of
+    /// buckets, bucket `r % due.len()` for round r (an edge due further ahead than the ring
+    /// reaches waits in the last bucket and is checked again then).
+    due: Vec<Vec<u32>>,
+    /// Scratch for the bucket being run.
+    due_now: Vec<u32>,
+    /// Propagating edges.
+    live: usize,
+    /// Edges met while marking a stretch.
+    found: Vec<u32>,
+    vertices: Vec<DVec2>,
+    vertex_rounds: Vec<u32>,
+    splits: Vec<Split>,
+    snap: f64,
+    round: u32,
+    collisions: usize,
+    /// Length marked ahead of the tip's position at the end of the round, metres.
+    ahead: f64,
+    /// Arrival times closer than this (metres of growth time, 1e-9 · a_c) are a tie.
+    tie: f64,
+    a_c: f64,
+}
+
+/// The growth time at the end of round `r`.
+#[inline]
+fn round_end(r: u32, a_c: f64) -> f64 {
+    a_c * (f64::from(r) + 0.5)
+}
+
+impl Run<'_> {
+    fn vertex(&mut self, p: DVec2) -> u32 {
+        self.vertices.push(p);
+        self.vertex_rounds.push(self.round);
+        (self.vertices.len() - 1) as u32
+    }
+
+    /// The outline side `i` (from `a` to `b`) as an edge that is always there, marked at once.
+    fn push_side(&mut self, i: usize, a: DVec2, b: DVec2, n_out: usize) {
+        let len = (b - a).length();
+        let dir = (b - a) / len;
+        self.vertices.push(a);
+        self.vertex_rounds.push(0);
+        self.edges.push(Edge {
+            a,
+            b,
+            dir,
+            len,
+            start_v: i as u32,
+            end_v: ((i + 1) % n_out) as u32,
+            parent: NONE,
+            tree: NONE,
+            born: 0,
+            ended_round: 0,
+            ended: None,
+        });
+        self.rays.push(Ray {
+            a,
+            dir,
+            birth: f64::NEG_INFINITY,
+            marked: len,
+            end_len: len,
+            parent: NONE,
+            sibling: NONE,
+        });
+        self.branch_of.push(NONE);
+        self.found.clear();
+        self.grid.mark_segment(a, b, i as u32, &mut self.found);
+    }
+
+    /// Starts a new crack edge at `a` in direction `dir`, its tip there at growth time
+    /// `birth`; returns its id. It marks the grid at the next [`extend`](Self::extend).
+    #[allow(clippy::too_many_arguments)]
+    fn push_edge(
+        &mut self,
+        a: DVec2,
+        dir: DVec2,
+        start_v: u32,
+        parent: u32,
+        sibling: u32,
+        tree: u32,
+        birth: f64,
+        branch: u32,
+    ) -> u32 {
+        let id = self.edges.len() as u32;
+        self.edges.push(Edge {
+            a,
+            b: a,
+            dir,
+            len: 0.0,
+            start_v,
+            end_v: NONE,
+            parent,
+            tree,
+            born: self.round,
+            ended_round: 0,
+            ended: None,
+        });
+        self.rays.push(Ray {
+            a,
+            dir,
+            birth,
+            marked: 0.0,
+            end_len: f64::INFINITY,
+            parent,
+            sibling,
+        });
+        self.branch_of.push(branch);
+        self.live += 1;
+        // Marked before the next collisions run: edges born at the end of round r (forks)
+        // or at the start of round r + 1 (wiggles) by the start of round r + 1.
+        let next = self.round + u32::from(birth >= round_end(self.round, self.a_c));
+        self.schedule(next, id);
+        id
+    }
+
+    /// Marks every propagating edge due in round `round` up to its tip's position at the end
+    /// of it (growth time `until`) and beyond, scheduling the collisions that reveals, and
+    /// schedules each edge again for the round its marked part runs out.
+    fn extend_due(&mut self, round: u32, until: f64) {
+        let ring = self.due.len();
+        let mut now = core::mem::take(&mut self.due_now);
+        core::mem::swap(&mut now, &mut self.due[round as usize % ring]);
+        for &id in &now {
+            let ray = self.rays[id as usize];
+            if ray.end_len.is_finite() {
+                continue;
+            }
+            let need = until - ray.birth;
+            let mut next = round + 1;
+            if ray.marked < need {
+                let (from, to) = (ray.marked, need + self.ahead);
+                let (p0, p1) = (ray.a + ray.dir * from, ray.a + ray.dir * to);
+                self.rays[id as usize].marked = to;
+                self.found.clear();
+                self.grid.mark_segment(p0, p1, id, &mut self.found);
+                if !self.found.is_empty() {
+                    self.test_found(id, from, to, p0, p1);
+                }
+                // The first round whose end lies beyond the marked part (to within rounding,
+                // erring early: it is checked again then).
+                let k = ((to + ray.birth) / self.a_c - 0.5 - 1e-9) as u32;
+                next = next.max(k.saturating_add(1));
+            }
+            self.schedule(next.min(round + ring as u32 - 1), id);
+        }
+        now.clear();
+        self.due_now = now;
+    }
+
+    /// Puts edge `id` in the bucket of round `round` (which the ring must reach).
+    #[inline]
+    fn schedule(&mut self, round: u32, id: u32) {
+        let ring = self.due.len();
+        self.due[round as usize % ring].push(id);
+    }
+
+    /// Tests the stretch `[from, to]` (from `p0` to `p1`) of edge `w` against every edge in
+    /// `found`.
+    #[cold]
+    #[inline(never)]
+    fn test_found(&mut self, w: u32, from: f64, to: f64, p0: DVec2, p1: DVec2) {
+        let mut found = core::mem::take(&mut self.found);
+        found.sort_unstable();
+        found.dedup();
+        for &o in &found {
+            self.test_pair(w, o, from, to, p0, p1);
+        }
+        self.found = found;
+    }
+
+    /// Tests the stretch `[from, to]` of edge `w` against edge `o` as far as `o` got, and
+    /// schedules the collision of whichever tip reaches the crossing later.
+    fn test_pair(&mut self, w: u32, o: u32, from: f64, to: f64, p0: DVec2, p1: DVec2) {
+        let rw = self.rays[w as usize];
+        if o == rw.parent || o == rw.sibling {
+            return;
+        }
+        let ro = self.rays[o as usize];
+        if ro.parent == w {
+            return;
+        }
+        let extent = ro.marked.min(ro.end_len);
+        let end = if ro.birth == f64::NEG_INFINITY {
+            self.edges[o as usize].b
+        } else {
+            ro.a + ro.dir * extent
+        };
+        let Some((t, s)) = intersect(p0, p1, ro.a, end) else {
+            return;
+        };
+        let s_w = from + (to - from) * t;
+        let s_o = extent * s;
+        let (t_w, t_o) = (rw.birth + s_w, ro.birth + s_o);
+        // The later arrival runs into the earlier one. Tips meeting at the same time (which
+        // the round structure makes common: births at round ends, one speed) are a tie
+        // whatever the rounding of the two times, and the younger edge is the one that stops.
+        let ev = if t_w - t_o > self.tie || ((t_w - t_o).abs() <= self.tie && w > o) {
+            Event {
+                t: t_w,
+                victim: w,
+                other: o,
+                s_victim: s_w,
+                s_other: s_o,
+            }
+        } else {
+            Event {
+                t: t_o,
+                victim: o,
+                other: w,
+                s_victim: s_o,
+                s_other: s_w,
+            }
+        };
+        // A touch at the victim's own start vertex is where it was born, not a collision.
+        if ev.s_victim <= self.snap {
+            return;
+        }
+        self.events.push(ev);
+    }
+
+    /// Runs every scheduled collision up to growth time `until`.
+    fn run_until(&mut self, until: f64, branches: &mut [Branch]) {
+        while let Some(&ev) = self.events.peek() {
+            if ev.t > until {
+                return;
+            }
+            self.events.pop();
+            let v = ev.victim as usize;
+            if self.rays[v].end_len.is_finite() {
+                continue;
+            }
+            // The other edge must really have got there (it may have ended before).
+            if ev.s_other > self.rays[ev.other as usize].end_len + self.snap {
+                continue;
+            }
+            self.terminate(ev.victim, ev.other, ev.s_other);
+            let b = self.branch_of[v];
+            branches[b as usize].alive = false;
+            self.live -= 1;
+        }
+    }
+
+    /// Ends the propagating edge `id` at growth time `t` (a fork, a wiggle or a cap); returns
+    /// its end vertex.
+    fn end_at(&mut self, id: u32, t: f64, how: CrackEnd) -> u32 {
+        let ray = self.rays[id as usize];
+        let len = t - ray.birth;
+        let tip = ray.a + ray.dir * len;
+        let v = self.vertex(tip);
+        self.rays[id as usize].end_len = len;
+        self.live -= 1;
+        let e = &mut self.edges[id as usize];
+        e.b = tip;
+        e.len = len;
+        e.end_v = v;
+        e.ended = Some(how);
+        e.ended_round = self.round;
+        v
+    }
+
+    /// Ends edge `id` on edge `hit` at distance `dist` along it, sharing one vertex with it.
+    fn terminate(&mut self, id: u32, hit: u32, dist: f64) {
+        let c = self.edges[hit as usize];
+        let c_len = self.rays[hit as usize].end_len;
+        let e = self.edges[id as usize];
+        let dist = dist.clamp(0.0, c_len);
+        let on_c = c.a + c.dir * dist;
+        let snap = self.snap;
+        let v = if (on_c - e.a).length() <= snap {
+            e.start_v
+        } else if dist <= snap {
+            c.start_v
+        } else if c.end_v != NONE && c_len - dist <= snap {
+            c.end_v
+        } else {
+            self.vertex(on_c)
+        };
+        if v != c.start_v && v != c.end_v {
+            self.splits.push(Split { edge: hit, dist, v });
+        }
+        let p = self.vertices[v as usize];
+        let len = (p - e.a).length();
+        self.rays[id as usize].end_len = len;
+        let e = &mut self.edges[id as usize];
+        e.b = p;
+        e.len = len;
+        e.end_v = v;
+        e.ended = Some(CrackEnd::HitCrack(hit));
+        e.ended_round = self.round;
+        self.collisions += 1;
+    }
 }
 
 /// A grown crack pattern: the crack edges in an outline, ready for [`CrackPattern::fragments`].
@@ -197,29 +548,13 @@ pub struct Fracturer {
     alive: Vec<u32>,
     queues: Vec<VecDeque<u32>>,
     tree_alive: Vec<u32>,
+    events: BinaryHeap<Event>,
+    due: Vec<Vec<u32>>,
+    due_now: Vec<u32>,
+    found: Vec<u32>,
     /// Sizes of the last pattern's edge, vertex and split lists, to allocate the next
     /// pattern's at once instead of growing them.
     sizes: (usize, usize, usize),
-}
-
-struct Run<'a> {
-    grid: &'a mut Grid,
-    frame: Frame,
-    edges: Vec<Edge>,
-    vertices: Vec<DVec2>,
-    vertex_rounds: Vec<u32>,
-    splits: Vec<Split>,
-    snap: f64,
-    round: u32,
-    collisions: usize,
-}
-
-/// Result of testing a slice against one candidate: slice parameter and hit-edge parameter.
-#[derive(Debug, Clone, Copy)]
-struct Hit {
-    t: f64,
-    s: f64,
-    edge: u32,
 }
 
 impl Fracturer {
@@ -239,51 +574,56 @@ impl Fracturer {
         outline: &Outline,
         params: &FractureParams,
     ) -> Result<CrackPattern, FractureError> {
+        self.grow_with(outline, params, 1.0)
+    }
+
+    /// [`grow`](Self::grow), marking `scale` times the usual stretch ahead of each tip (for the
+    /// test that the pattern does not depend on it).
+    pub(crate) fn grow_with(
+        &mut self,
+        outline: &Outline,
+        params: &FractureParams,
+        scale: f64,
+    ) -> Result<CrackPattern, FractureError> {
         let origins = params.validate(outline)?;
         let (lo, hi) = outline.bounds();
         let cell = self.grid.reset(lo, hi, params.grid_resolution);
-        let frame = self.grid.frame();
         let (n_edges, n_vertices, n_splits) = self.sizes;
+        let a_c = params.crack_length;
         let mut run = Run {
             grid: &mut self.grid,
-            frame,
             edges: Vec::with_capacity(n_edges),
+            rays: Vec::with_capacity(n_edges),
+            branch_of: Vec::with_capacity(n_edges),
+            events: core::mem::take(&mut self.events),
+            due: core::mem::take(&mut self.due),
+            due_now: core::mem::take(&mut self.due_now),
+            live: 0,
+            found: core::mem::take(&mut self.found),
             vertices: Vec::with_capacity(n_vertices),
             vertex_rounds: Vec::with_capacity(n_vertices),
             splits: Vec::with_capacity(n_splits),
             snap: cell * 1e-7,
             round: 0,
             collisions: 0,
+            ahead: scale * (AHEAD_CELLS * cell).max(AHEAD_ROUNDS * a_c),
+            tie: 1e-9 * a_c,
+            a_c,
         };
+        run.events.clear();
+        // Enough buckets for the rounds one stretch lasts, and a few more.
+        let ring = ((run.ahead / a_c) as usize).clamp(4, 1 << 12) + 4;
+        run.due.truncate(ring);
+        run.due.iter_mut().for_each(Vec::clear);
+        run.due.resize_with(ring, Vec::new);
         // The outline's sides: edges 0..n, vertices 0..n.
         let pts = outline.points();
         let n_out = pts.len();
         for (i, &p) in pts.iter().enumerate() {
-            let q = pts[(i + 1) % n_out];
-            run.vertices.push(p);
-            run.vertex_rounds.push(0);
-            let len = (q - p).length();
-            run.edges.push(Edge {
-                a: p,
-                b: q,
-                dir: (q - p) / len,
-                len,
-                start_v: i as u32,
-                end_v: ((i + 1) % n_out) as u32,
-                parent: NONE,
-                tree: NONE,
-                born: 0,
-                ended_round: 0,
-                ended: None,
-            });
-        }
-        for i in 0..n_out {
-            let e = run.edges[i];
-            run.mark_side(e.a, e.dir, e.len, i as u32);
+            run.push_side(i, p, pts[(i + 1) % n_out], n_out);
         }
 
         let mut rng = PatternRng::new(params.seed);
-        let a_c = params.crack_length;
         let branches = &mut self.branches;
         let alive = &mut self.alive;
         let queues = &mut self.queues;
@@ -292,6 +632,7 @@ impl Fracturer {
         alive.clear();
         tree_alive.clear();
         queues.clear();
+        // Round 0 (growth time 0 to a_c / 2): the micro-cracks' halves grow to a_c / 2.
         for (t, &o) in origins.iter().enumerate() {
             let angle = match params.direction_deg {
                 Some(d) => d.to_radians(),
@@ -300,20 +641,18 @@ impl Fracturer {
             let d = unit_at(angle);
             let v = run.vertex(o);
             let e1 = run.edges.len() as u32;
-            let g = [
-                run.push_edge(o, d, v, NONE, e1 + 1, t as u32),
-                run.push_edge(o, -d, v, NONE, e1, t as u32),
-            ];
             let b1 = branches.len() as u32;
-            for (k, grow) in (0..2).zip(g) {
+            for (k, dir) in [d, -d].into_iter().enumerate() {
+                let k = k as u32;
+                let sibling = e1 + 1 - k;
                 branches.push(Branch {
                     edge: e1 + k,
                     tree: t as u32,
                     alive: true,
                     fresh: false,
-                    grow,
                 });
                 alive.push(b1 + k);
+                run.push_edge(o, dir, v, NONE, sibling, t as u32, 0.0, b1 + k);
             }
             let mut q = VecDeque::new();
             if rng.coin() {
@@ -323,9 +662,9 @@ impl Fracturer {
             }
             queues.push(q);
         }
-        let slices_for = |amount: f64| (libm_free_ceil(amount / (SYNC_CELLS * cell))).max(1.0);
-        // Round 0: the micro-cracks' halves grow to a_c / 2.
-        run.grow_round(branches, alive, 0.5 * a_c, slices_for(0.5 * a_c));
+        let end0 = round_end(0, a_c);
+        run.extend_due(0, end0);
+        run.run_until(end0, branches);
 
         let half_wiggle = 0.5 * params.wiggle_angle_deg.to_radians();
         let half_var = 0.5 * params.angle_variation_deg.to_radians();
@@ -334,50 +673,52 @@ impl Fracturer {
             MIN_BRANCH_ANGLE_DEG.to_radians(),
             (180.0 - MIN_BRANCH_ANGLE_DEG).to_radians(),
         );
-        let slices = slices_for(a_c);
         let mut forks = 0usize;
         let mut capped = false;
         loop {
-            alive.retain(|&b| branches[b as usize].alive);
-            if alive.is_empty() {
+            if run.live == 0 {
                 break;
+            }
+            // Dead branches are dropped from the list now and then, not every round.
+            if alive.len() > 2 * run.live + 16 {
+                alive.retain(|&b| branches[b as usize].alive);
             }
             if run.round >= params.max_rounds || run.edges.len() - n_out + 2 > params.max_edges {
                 capped = true;
                 break;
             }
             run.round += 1;
-            // 1. Wiggles.
+            let start = round_end(run.round - 1, a_c);
+            let end = round_end(run.round, a_c);
+            // 1. Wiggles, at the start of the round.
             if params.wiggle_probability > 0.0 {
                 for &b in alive.iter() {
                     let br = &mut branches[b as usize];
-                    if br.fresh {
+                    if !br.alive || core::mem::take(&mut br.fresh) {
                         continue;
                     }
                     if rng.unit() < params.wiggle_probability {
                         let turn = rng.symmetric(half_wiggle);
-                        let old = br.edge;
+                        let old = branches[b as usize].edge;
                         if run.edges.len() - n_out >= params.max_edges {
                             continue;
                         }
-                        let e = &run.edges[old as usize];
-                        let (tip, dir, tree) = (e.b, rotate(e.dir, turn), e.tree);
-                        let v = run.vertex(tip);
-                        let e = &mut run.edges[old as usize];
-                        e.end_v = v;
-                        e.ended = Some(CrackEnd::Extended);
-                        e.ended_round = run.round;
-                        br.edge = run.edges.len() as u32;
-                        br.grow = run.push_edge(tip, dir, v, old, NONE, tree);
+                        let (dir, tree) = {
+                            let e = &run.edges[old as usize];
+                            (rotate(e.dir, turn), e.tree)
+                        };
+                        let v = run.end_at(old, start, CrackEnd::Extended);
+                        let tip = run.vertices[v as usize];
+                        branches[b as usize].edge = run.edges.len() as u32;
+                        run.push_edge(tip, dir, v, old, NONE, tree, start, b);
                     }
                 }
             }
-            for &b in alive.iter() {
-                branches[b as usize].fresh = false;
-            }
-            // 2. Growth by a_c.
-            run.grow_round(branches, alive, a_c, slices);
-            // 3. One fork per tree.
+            // 2. Growth by a_c: every edge marked up to where it gets this round, then every
+            // collision up to the end of the round.
+            run.extend_due(run.round, end);
+            run.run_until(end, branches);
+            // 3. One fork per tree, at the end of the round.
             for (t, queue) in queues.iter_mut().enumerate() {
                 if run.edges.len() - n_out + 2 > params.max_edges {
                     break;
@@ -411,28 +752,25 @@ impl Fracturer {
                 let angle = angle.clamp(lo_angle, hi_angle);
                 let old = branches[b as usize].edge;
                 branches[b as usize].alive = false;
-                let e = &run.edges[old as usize];
-                let (tip, dir, tree) = (e.b, e.dir, e.tree);
-                let v = run.vertex(tip);
-                let e = &mut run.edges[old as usize];
-                e.end_v = v;
-                e.ended = Some(CrackEnd::Forked);
-                e.ended_round = run.round;
+                let (dir, tree) = {
+                    let e = &run.edges[old as usize];
+                    (e.dir, e.tree)
+                };
+                let v = run.end_at(old, end, CrackEnd::Forked);
+                let tip = run.vertices[v as usize];
                 let c1 = run.edges.len() as u32;
-                let g = [
-                    run.push_edge(tip, rotate(dir, 0.5 * angle), v, old, c1 + 1, tree),
-                    run.push_edge(tip, rotate(dir, -0.5 * angle), v, old, c1, tree),
-                ];
                 let b1 = branches.len() as u32;
-                for (k, grow) in (0..2).zip(g) {
+                for (k, turn) in [0.5 * angle, -0.5 * angle].into_iter().enumerate() {
+                    let k = k as u32;
                     branches.push(Branch {
                         edge: c1 + k,
                         tree: t as u32,
                         alive: true,
                         fresh: true,
-                        grow,
                     });
                     alive.push(b1 + k);
+                    let sibling = c1 + 1 - k;
+                    run.push_edge(tip, rotate(dir, turn), v, old, sibling, tree, end, b1 + k);
                 }
                 if params.fork_choice == ForkChoice::Fifo {
                     if rng.coin() {
@@ -445,14 +783,14 @@ impl Fracturer {
             }
         }
         // Tips still propagating at a cap end where they are; they dangle.
+        let now = round_end(run.round, a_c);
         for &b in alive.iter() {
-            let e = branches[b as usize].edge as usize;
-            if run.edges[e].ended.is_none() {
-                let v = run.vertex(run.edges[e].b);
-                let e = &mut run.edges[e];
-                e.end_v = v;
-                e.ended = Some(CrackEnd::Capped);
-                e.ended_round = run.round;
+            if !branches[b as usize].alive {
+                continue;
+            }
+            let e = branches[b as usize].edge;
+            if run.edges[e as usize].ended.is_none() {
+                run.end_at(e, now, CrackEnd::Capped);
             }
         }
         let cracks = run.edges[n_out..]
@@ -481,6 +819,10 @@ impl Fracturer {
             grid: run.grid.memory(),
         };
         self.sizes = (run.edges.len(), run.vertices.len(), run.splits.len());
+        self.events = core::mem::take(&mut run.events);
+        self.due = core::mem::take(&mut run.due);
+        self.due_now = core::mem::take(&mut run.due_now);
+        self.found = core::mem::take(&mut run.found);
         Ok(CrackPattern {
             outline: outline.clone(),
             edges: run.edges,
@@ -496,307 +838,6 @@ impl Fracturer {
     /// The grid memory of the last pattern grown.
     pub fn grid_memory(&self) -> GridMemory {
         self.grid.memory()
-    }
-}
-
-/// `ceil` through the math module (kept as a named helper for the closure above).
-#[inline]
-fn libm_free_ceil(x: f64) -> f64 {
-    crate::math::ceil(x)
-}
-
-impl Run<'_> {
-    fn vertex(&mut self, p: DVec2) -> u32 {
-        self.vertices.push(p);
-        self.vertex_rounds.push(self.round);
-        (self.vertices.len() - 1) as u32
-    }
-
-    /// Marks every cell that outline side `id` (from `a`, unit direction `dir`, length `len`)
-    /// touches, with the same walk as the cracks (corners visit both side cells).
-    fn mark_side(&mut self, a: DVec2, dir: DVec2, len: f64, id: u32) {
-        let frame = self.frame;
-        let grid = &mut *self.grid;
-        let mut tr = Tracer::new(&frame, a, dir);
-        if !frame.inside(tr.cx, tr.cy) {
-            return;
-        }
-        (tr.table, tr.cell) = grid.locate(tr.cx, tr.cy);
-        grid.mark_at(tr.cell, id);
-        loop {
-            match tr.walk_until(len, 0.0, f64::INFINITY, &frame, grid, id) {
-                Walk::Reached | Walk::Outside => return,
-                Walk::Occupied(i) => {
-                    grid.mark_at(i, id);
-                }
-                Walk::Corner => {
-                    let cells = tr.cross_corner(&frame, grid);
-                    for i in cells.into_iter().flatten() {
-                        grid.mark_at(i, id);
-                    }
-                    if cells[2].is_none() {
-                        return;
-                    }
-                }
-            }
-        }
-    }
-
-    /// Starts a new edge at `a` in direction `dir`; returns its growth state.
-    fn push_edge(
-        &mut self,
-        a: DVec2,
-        dir: DVec2,
-        start_v: u32,
-        parent: u32,
-        sibling: u32,
-        tree: u32,
-    ) -> Growth {
-        let id = self.edges.len() as u32;
-        let frame = self.grid.frame();
-        let mut tracer = Tracer::new(&frame, a, dir);
-        (tracer.table, tracer.cell) = self.grid.locate(tracer.cx, tracer.cy);
-        self.grid.mark_at(tracer.cell, id);
-        self.edges.push(Edge {
-            a,
-            b: a,
-            dir,
-            len: 0.0,
-            start_v,
-            end_v: NONE,
-            parent,
-            tree,
-            born: self.round,
-            ended_round: 0,
-            ended: None,
-        });
-        Growth {
-            a,
-            dir,
-            len: 0.0,
-            base: 0.0,
-            parent,
-            sibling,
-            tracer,
-        }
-    }
-
-    /// Grows every live branch in `alive` by `amount` metres in `slices` interleaved slices.
-    fn grow_round(&mut self, branches: &mut [Branch], alive: &[u32], amount: f64, slices: f64) {
-        for &b in alive {
-            let g = &mut branches[b as usize].grow;
-            g.base = g.len;
-        }
-        let n = slices as u32;
-        for k in 1..=n {
-            let frac = f64::from(k) / slices;
-            for &b in alive {
-                let br = &mut branches[b as usize];
-                if !br.alive {
-                    continue;
-                }
-                let target = br.grow.base + amount * frac;
-                if let Some(hit) = self.advance(&mut br.grow, br.edge, target) {
-                    br.alive = false;
-                    self.terminate(br.edge, hit);
-                }
-            }
-        }
-    }
-
-    /// Grows edge `id` (growth state `g`) to length `target`; returns the hit when it ran
-    /// into another edge before that (the caller ends it there).
-    ///
-    /// The edge's [`Tracer`] continues its cell walk: first the occupants of the tip's cell are
-    /// tested again (another edge may have arrived there since), then every cell entered up to
-    /// `target` is marked and its occupants tested. The nearest hit wins; the walk stops once
-    /// the next cell starts beyond it.
-    #[inline(always)]
-    fn advance(&mut self, g: &mut Growth, id: u32, target: f64) -> Option<Hit> {
-        // The common case, kept lean: nobody else in the tip's cell, and every cell up to the
-        // target empty. Anything else continues in the general walk below.
-        let pending = if self.grid.is_plain(g.tracer.cell, id) {
-            let frame = self.frame;
-            match g
-                .tracer
-                .walk_until(target, g.len, f64::INFINITY, &frame, self.grid, id)
-            {
-                Walk::Reached => {
-                    g.len = target;
-                    let e = &mut self.edges[id as usize];
-                    e.b = g.a + g.dir * target;
-                    e.len = target;
-                    return None;
-                }
-                w => Some(w),
-            }
-        } else {
-            None
-        };
-        self.advance_general(g, id, target, pending)
-    }
-
-    /// [`advance`](Self::advance) when a cell is shared, a corner is crossed or the grid ends:
-    /// `pending` is what the lean walk stopped at (`None`: the tip's cell holds others, test
-    /// them first).
-    #[cold]
-    #[inline(never)]
-    fn advance_general(
-        &mut self,
-        g: &mut Growth,
-        id: u32,
-        target: f64,
-        mut pending: Option<Walk>,
-    ) -> Option<Hit> {
-        let me = Mover {
-            id,
-            a: g.a,
-            parent: g.parent,
-            sibling: g.sibling,
-            p0: g.a + g.dir * g.len,
-            p1: g.a + g.dir * target,
-            snap: self.snap,
-        };
-        let len = g.len;
-        let span = target - len;
-        let tr = &mut g.tracer;
-        let grid = &mut *self.grid;
-        let edges = &self.edges[..];
-        let mut best: Option<Hit> = None;
-        let mut last = NONE;
-        if pending.is_none() {
-            let occ = grid.peek(tr.cell, id);
-            if !matches!(occ, Occupants::None) {
-                me.check(occ, grid, edges, &mut last, &mut best);
-            }
-        }
-        let frame = self.frame;
-        loop {
-            let stop = match best {
-                Some(h) => h.t * span,
-                None => f64::INFINITY,
-            };
-            let walk = match pending.take() {
-                Some(w) => w,
-                None => tr.walk_until(target, len, stop, &frame, grid, id),
-            };
-            match walk {
-                Walk::Reached | Walk::Outside => break,
-                Walk::Occupied(i) => {
-                    let occ = grid.mark_at(i, id);
-                    me.check(occ, grid, edges, &mut last, &mut best);
-                }
-                Walk::Corner => {
-                    let cells = tr.cross_corner(&frame, grid);
-                    for i in cells.into_iter().flatten() {
-                        let occ = grid.mark_at(i, id);
-                        me.check(occ, grid, edges, &mut last, &mut best);
-                    }
-                    if cells[2].is_none() {
-                        break;
-                    }
-                }
-            }
-        }
-        if best.is_none() {
-            g.len = target;
-            let e = &mut self.edges[id as usize];
-            e.b = me.p1;
-            e.len = target;
-        }
-        best
-    }
-
-    /// Ends edge `id` on the edge of hit `h`, sharing one vertex with it.
-    fn terminate(&mut self, id: u32, h: Hit) {
-        let c = self.edges[h.edge as usize];
-        let e = self.edges[id as usize];
-        let on_c = c.a + (c.b - c.a) * h.s;
-        let dist = h.s * (c.b - c.a).length();
-        let snap = self.snap;
-        let v = if (on_c - e.a).length() <= snap {
-            e.start_v
-        } else if dist <= snap {
-            c.start_v
-        } else if c.end_v != NONE && c.len - dist <= snap {
-            c.end_v
-        } else {
-            self.vertex(on_c)
-        };
-        if v != c.start_v && v != c.end_v {
-            self.splits.push(Split {
-                edge: h.edge,
-                dist,
-                v,
-            });
-        }
-        let p = self.vertices[v as usize];
-        let e = &mut self.edges[id as usize];
-        e.b = p;
-        e.len = (p - e.a).length();
-        e.end_v = v;
-        e.ended = Some(CrackEnd::HitCrack(h.edge));
-        e.ended_round = self.round;
-        self.collisions += 1;
-    }
-}
-
-/// The slice `[p0, p1]` that edge `id` (starting at `a`) grows by in one call of `advance`.
-#[derive(Debug, Clone, Copy)]
-struct Mover {
-    id: u32,
-    a: DVec2,
-    parent: u32,
-    sibling: u32,
-    p0: DVec2,
-    p1: DVec2,
-    snap: f64,
-}
-
-impl Mover {
-    /// Tests the occupants of a cell the slice entered (skipping a repeat of the last single
-    /// occupant); keeps the nearest hit in `best`. Cells are rarely shared, so this is kept
-    /// out of the walk's hot loop.
-    #[cold]
-    #[inline(never)]
-    fn check(
-        &self,
-        occ: Occupants,
-        grid: &Grid,
-        edges: &[Edge],
-        last: &mut u32,
-        best: &mut Option<Hit>,
-    ) {
-        match occ {
-            Occupants::None => {}
-            Occupants::One(c) => {
-                if c != *last {
-                    *last = c;
-                    self.test(edges, c, best);
-                }
-            }
-            Occupants::Many(list) => grid.for_each_in(list, |c| self.test(edges, c, best)),
-        }
-    }
-
-    /// Tests the slice against candidate edge `c`; keeps the nearest hit in `best`.
-    #[inline]
-    fn test(&self, edges: &[Edge], c: u32, best: &mut Option<Hit>) {
-        if c == self.id || c == self.parent || c == self.sibling {
-            return;
-        }
-        let ce = &edges[c as usize];
-        let Some((t, s)) = intersect(self.p0, self.p1, ce.a, ce.b) else {
-            return;
-        };
-        // A touch at this edge's own start vertex is where it was born, not a collision.
-        let at = self.p0 + (self.p1 - self.p0) * t;
-        if (at - self.a).length_squared() <= self.snap * self.snap {
-            return;
-        }
-        if best.is_none_or(|b| t < b.t) {
-            *best = Some(Hit { t, s, edge: c });
-        }
     }
 }
 
@@ -883,6 +924,46 @@ mod tests {
                 || e.y.abs() < 1e-12
                 || (e.y - 1.0).abs() < 1e-12;
             assert!(on_side, "{e}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod exactness {
+    use super::*;
+
+    fn first_difference(a: &CrackPattern, b: &CrackPattern) -> Option<(usize, Crack, Crack)> {
+        a.cracks()
+            .iter()
+            .zip(b.cracks())
+            .enumerate()
+            .find(|(_, (x, y))| x.ended != y.ended || (x.end - y.end).length() > 1e-9)
+            .map(|(i, (x, y))| (i, *x, *y))
+    }
+
+    #[test]
+    fn the_pattern_depends_neither_on_the_stretch_marked_ahead_nor_on_the_grid() {
+        let o = Outline::rectangle(1.0, 1.0).unwrap();
+        let p = FractureParams {
+            crack_length: 0.000634,
+            direction_deg: Some(0.0),
+            ..FractureParams::DEFAULT
+        };
+        let mut f = Fracturer::new();
+        let base = f.grow(&o, &p).unwrap();
+        for scale in [0.05, 3.0] {
+            let other = f.grow_with(&o, &p, scale).unwrap();
+            assert_eq!(first_difference(&base, &other), None, "scale {scale}");
+            assert_eq!(base.cracks().len(), other.cracks().len());
+        }
+        for grid in [512, 8192] {
+            let q = FractureParams {
+                grid_resolution: grid,
+                ..p.clone()
+            };
+            let other = f.grow(&o, &q).unwrap();
+            assert_eq!(first_difference(&base, &other), None, "grid {grid}");
+            assert_eq!(base.cracks().len(), other.cracks().len());
         }
     }
 }
