@@ -113,5 +113,5 @@ fn golden_digest_of_random_fork_choice_with_two_trees() {
 // later arrival at a crossing stops), which changes which of two edges stops in some crossings.
 const GOLDEN_STOCHASTIC: u64 = 0xaaf5_9cb6_421f_463f;
 const GOLDEN_STOCHASTIC_COUNTS: (usize, usize) = (438, 67);
-const GOLDEN_RANDOM: u64 = 0xf6b7_029e_f27f_3146;
+const GOLDEN_RANDOM: u64 = 0x1c30_069d_8e35_3b38;
 const GOLDEN_RANDOM_COUNTS: (usize, usize) = (160, 81);

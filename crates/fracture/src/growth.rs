@@ -402,10 +402,27 @@ impl Run<'_> {
         } else {
             ro.a + ro.dir * extent
         };
-        let Some((t, s)) = intersect(p0, p1, ro.a, end) else {
-            return;
+        let span = to - from;
+        let (t, s, touch) = match intersect(p0, p1, ro.a, end) {
+            None => return,
+            Some(Meeting::Point(t, s)) => (t, s, true),
+            Some(Meeting::Overlap { t0, t1, s0, s1 }) => {
+                // Along a shared line the tips meet where their arrival times cross: running
+                // the same way, at the overlap's start (the one behind enters the other
+                // there); running head on, where the tips meet, or at the overlap's end
+                // first reached by the later one.
+                if (s1 - s0) * extent >= 0.0 {
+                    (t0, s0, false)
+                } else {
+                    // The difference of arrival times grows by 2·span per unit of t.
+                    let d0 = (rw.birth + from + span * t0) - (ro.birth + extent * s0);
+                    let t = (t0 - d0 / (2.0 * span)).clamp(t0, t1);
+                    let s = s0 + (s1 - s0) * (t - t0) / (t1 - t0);
+                    (t, s, false)
+                }
+            }
         };
-        let s_w = from + (to - from) * t;
+        let s_w = from + span * t;
         let s_o = extent * s;
         let (t_w, t_o) = (rw.birth + s_w, ro.birth + s_o);
         // The later arrival runs into the earlier one. Tips meeting at the same time (which
@@ -428,8 +445,9 @@ impl Run<'_> {
                 s_other: s_w,
             }
         };
-        // A touch at the victim's own start vertex is where it was born, not a collision.
-        if ev.s_victim <= self.snap {
+        // A touch at the victim's own start vertex is where it was born, not a collision (an
+        // edge born on another and running along it, though, stops at once).
+        if touch && ev.s_victim <= self.snap {
             return;
         }
         self.events.push(ev);
@@ -438,7 +456,8 @@ impl Run<'_> {
     /// Runs every scheduled collision up to growth time `until`.
     fn run_until(&mut self, until: f64, branches: &mut [Branch]) {
         while let Some(&ev) = self.events.peek() {
-            if ev.t > until {
+            // A collision at the end of the round (to within rounding) comes before the forks.
+            if ev.t > until + self.tie {
                 return;
             }
             self.events.pop();
@@ -841,10 +860,19 @@ impl Fracturer {
     }
 }
 
-/// The first point of `[p0, p1]` on segment `[a, b]`: parameters `(t, s)` along each, clamped
-/// to `[0, 1]`; collinear overlaps give their first point.
+/// Where `[p0, p1]` meets segment `[a, b]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Meeting {
+    /// They cross (or touch) at parameters `(t, s)` along each, clamped to `[0, 1]`.
+    Point(f64, f64),
+    /// They are collinear and overlap over `t ∈ [t0, t1]` (t0 ≤ t1) along `[p0, p1]`, which
+    /// is `s0` and `s1` along `[a, b]`.
+    Overlap { t0: f64, t1: f64, s0: f64, s1: f64 },
+}
+
+/// How `[p0, p1]` meets segment `[a, b]`, if it does.
 #[inline]
-fn intersect(p0: DVec2, p1: DVec2, a: DVec2, b: DVec2) -> Option<(f64, f64)> {
+fn intersect(p0: DVec2, p1: DVec2, a: DVec2, b: DVec2) -> Option<Meeting> {
     const EPS: f64 = 1e-9;
     let r = p1 - p0;
     let q = b - a;
@@ -855,7 +883,7 @@ fn intersect(p0: DVec2, p1: DVec2, a: DVec2, b: DVec2) -> Option<(f64, f64)> {
         let t = cross(w, q) / den;
         let s = cross(w, r) / den;
         if (-EPS..=1.0 + EPS).contains(&t) && (-EPS..=1.0 + EPS).contains(&s) {
-            return Some((t.clamp(0.0, 1.0), s.clamp(0.0, 1.0)));
+            return Some(Meeting::Point(t.clamp(0.0, 1.0), s.clamp(0.0, 1.0)));
         }
         return None;
     }
@@ -875,9 +903,17 @@ fn intersect(p0: DVec2, p1: DVec2, a: DVec2, b: DVec2) -> Option<(f64, f64)> {
     if hi < 0.0 || lo > 1.0 {
         return None;
     }
-    let t = lo.max(0.0);
-    let s = ((p0 + r * t - a).dot(q) / qq).clamp(0.0, 1.0);
-    Some((t, s))
+    let (t0, t1) = (lo.max(0.0), hi.min(1.0));
+    let along = |t: f64| ((p0 + r * t - a).dot(q) / qq).clamp(0.0, 1.0);
+    if t1 - t0 <= EPS {
+        return Some(Meeting::Point(t0, along(t0)));
+    }
+    Some(Meeting::Overlap {
+        t0,
+        t1,
+        s0: along(t0),
+        s1: along(t1),
+    })
 }
 
 #[cfg(test)]
@@ -887,23 +923,36 @@ mod tests {
     #[test]
     fn intersections() {
         let z = DVec2::ZERO;
-        let (t, s) = intersect(
+        let Some(Meeting::Point(t, s)) = intersect(
             z,
             DVec2::new(2.0, 0.0),
             DVec2::new(1.0, -1.0),
             DVec2::new(1.0, 1.0),
-        )
-        .unwrap();
+        ) else {
+            panic!("no crossing")
+        };
         assert!((t - 0.5).abs() < 1e-15 && (s - 0.5).abs() < 1e-15);
         assert!(intersect(z, DVec2::X, DVec2::new(0.0, 1.0), DVec2::new(1.0, 1.0)).is_none());
-        let (t, _) = intersect(
-            z,
-            DVec2::new(4.0, 0.0),
-            DVec2::new(2.0, 0.0),
-            DVec2::new(3.0, 0.0),
-        )
-        .unwrap();
-        assert_eq!(t, 0.5);
+        // Collinear: the overlap, with both ends along each segment (here against it).
+        assert_eq!(
+            intersect(
+                z,
+                DVec2::new(4.0, 0.0),
+                DVec2::new(3.0, 0.0),
+                DVec2::new(2.0, 0.0)
+            ),
+            Some(Meeting::Overlap {
+                t0: 0.5,
+                t1: 0.75,
+                s0: 1.0,
+                s1: 0.0
+            })
+        );
+        // Collinear end to end: a touch.
+        assert_eq!(
+            intersect(z, DVec2::X, DVec2::X, DVec2::new(2.0, 0.0)),
+            Some(Meeting::Point(1.0, 0.0))
+        );
     }
 
     #[test]
