@@ -49,12 +49,66 @@ pub(crate) struct FaceScratch {
     incident: Vec<u32>,
     live: Vec<bool>,
     stack: Vec<u32>,
-    /// Half-edges sorted around their origin: (origin, pseudo-angle, half-edge id).
+    /// Half-edges sorted around their origin, vertex by vertex: (origin, pseudo-angle,
+    /// half-edge id).
     around: Vec<(u32, f64, u32)>,
+    /// Where each vertex's run in `around` starts and how long it is (by position in
+    /// `around`).
+    first: Vec<u32>,
+    run_len: Vec<u32>,
     /// Position of each half-edge in `around`.
     pos: Vec<u32>,
     visited: Vec<bool>,
     ring: Vec<u32>,
+    /// Bucket counts for [`bucket_by`].
+    counts: Vec<u32>,
+    /// A spare buffer (the unsorted segments), kept for its allocation.
+    spare: Vec<[u32; 2]>,
+}
+
+/// Fills `out` with `items` ordered by `key` (below `n_keys`), then by `order` within a key:
+/// a counting sort by key and an insertion sort of each key's (few) items.
+fn bucket_by<T: Copy>(
+    out: &mut Vec<T>,
+    counts: &mut Vec<u32>,
+    n_keys: usize,
+    items: impl Iterator<Item = T> + Clone,
+    key: impl Fn(&T) -> u32,
+    order: impl Fn(&T, &T) -> core::cmp::Ordering,
+) {
+    out.clear();
+    let Some(first) = items.clone().next() else {
+        return;
+    };
+    // counts[k]: first the start of bucket k, then (as it fills) its end.
+    counts.clear();
+    counts.resize(n_keys + 1, 0);
+    for x in items.clone() {
+        counts[key(&x) as usize + 1] += 1;
+    }
+    for i in 1..=n_keys {
+        counts[i] += counts[i - 1];
+    }
+    out.resize(counts[n_keys] as usize, first);
+    for x in items {
+        let k = key(&x) as usize;
+        out[counts[k] as usize] = x;
+        counts[k] += 1;
+    }
+    let mut lo = 0;
+    for &hi in &counts[..n_keys] {
+        let bucket = &mut out[lo..hi as usize];
+        for i in 1..bucket.len() {
+            let x = bucket[i];
+            let mut j = i;
+            while j > 0 && order(&bucket[j - 1], &x).is_gt() {
+                bucket[j] = bucket[j - 1];
+                j -= 1;
+            }
+            bucket[j] = x;
+        }
+        lo = hi as usize;
+    }
 }
 
 impl CrackPattern {
@@ -84,11 +138,16 @@ fn find(root: &mut [u32], mut v: u32) -> u32 {
 pub(crate) fn extract(p: &CrackPattern, s: &mut FaceScratch) -> Vec<Fragment> {
     let nv = p.vertices.len();
     // 1. Cut edges at their split points.
-    s.splits.clear();
-    s.splits
-        .extend(p.splits.iter().map(|x| (x.edge, x.dist, x.v)));
-    s.splits
-        .sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    // Split points ordered by (edge, distance): bucketed by edge (an edge has a few), then an
+    // insertion sort by distance (and vertex, on a tie) within each bucket.
+    bucket_by(
+        &mut s.splits,
+        &mut s.counts,
+        p.edges.len(),
+        p.splits.iter().map(|x| (x.edge, x.dist, x.v)),
+        |x| x.0,
+        |a, b| a.1.total_cmp(&b.1).then(a.2.cmp(&b.2)),
+    );
     s.root.clear();
     s.root.extend(0..nv as u32);
     s.segs.clear();
@@ -125,8 +184,18 @@ pub(crate) fn extract(p: &CrackPattern, s: &mut FaceScratch) -> Vec<Fragment> {
         *seg = if a < b { [a, b] } else { [b, a] };
     }
     s.segs.retain(|g| g[0] != g[1]);
-    s.segs.sort_unstable();
+    // Sorted (by first then second vertex, as `sort_unstable` would) and deduplicated.
+    let segs = core::mem::take(&mut s.segs);
+    bucket_by(
+        &mut s.segs,
+        &mut s.counts,
+        nv,
+        segs.iter().copied(),
+        |g| g[0],
+        |a, b| a[1].cmp(&b[1]),
+    );
     s.segs.dedup();
+    s.spare = segs;
     let ns = s.segs.len();
 
     // 2. Prune dangling edges.
@@ -179,53 +248,51 @@ pub(crate) fn extract(p: &CrackPattern, s: &mut FaceScratch) -> Vec<Fragment> {
         }
     }
 
-    // 3. Half-edges (2g: a→b, 2g+1: b→a) sorted counter-clockwise around their origin.
+    // 3. Half-edges (2g: a→b, 2g+1: b→a) sorted counter-clockwise around their origin:
+    // vertex by vertex from the incidence lists (a vertex has a handful of edges, so an
+    // insertion sort each, not one sort of them all).
     s.around.clear();
-    for (g, seg) in s.segs.iter().enumerate() {
-        if !s.live[g] {
-            continue;
+    s.first.clear();
+    s.run_len.clear();
+    for v in 0..nv {
+        let (lo, hi) = (s.offsets[v] as usize, s.offsets[v + 1] as usize);
+        let start = s.around.len();
+        for &g in &s.incident[lo..hi] {
+            if !s.live[g as usize] {
+                continue;
+            }
+            let [a, b] = s.segs[g as usize];
+            let (h, to) = if a as usize == v {
+                (2 * g, b)
+            } else {
+                (2 * g + 1, a)
+            };
+            let key = pseudo_angle(p.vertices[to as usize] - p.vertices[v]);
+            // Insertion in order of (angle, half-edge id).
+            let mut i = s.around.len();
+            s.around.push((v as u32, key, h));
+            while i > start {
+                let prev = s.around[i - 1];
+                if prev.1.total_cmp(&key).then(prev.2.cmp(&h)).is_le() {
+                    break;
+                }
+                s.around[i] = prev;
+                i -= 1;
+            }
+            s.around[i] = (v as u32, key, h);
         }
-        let (a, b) = (seg[0], seg[1]);
-        let d = p.vertices[b as usize] - p.vertices[a as usize];
-        s.around.push((a, pseudo_angle(d), 2 * g as u32));
-        s.around.push((b, pseudo_angle(-d), 2 * g as u32 + 1));
+        let n = (s.around.len() - start) as u32;
+        for _ in 0..n {
+            s.first.push(start as u32);
+            s.run_len.push(n);
+        }
     }
-    s.around
-        .sort_unstable_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
     s.pos.clear();
     s.pos.resize(2 * ns, u32::MAX);
     for (i, &(_, _, h)) in s.around.iter().enumerate() {
         s.pos[h as usize] = i as u32;
     }
-    // Start of each vertex's run in `around`.
-    let mut first = Vec::with_capacity(s.around.len());
-    {
-        let mut start = 0u32;
-        for i in 0..s.around.len() {
-            if i > 0 && s.around[i].0 != s.around[i - 1].0 {
-                start = i as u32;
-            }
-            first.push(start);
-        }
-    }
-    let run_end = |i: usize| {
-        let v = s.around[i].0;
-        let mut j = i;
-        while j < s.around.len() && s.around[j].0 == v {
-            j += 1;
-        }
-        j
-    };
-    // Length of each vertex run, looked up by run start.
-    let mut run_len = alloc::vec![0u32; s.around.len()];
-    {
-        let mut i = 0;
-        while i < s.around.len() {
-            let j = run_end(i);
-            run_len[i] = (j - i) as u32;
-            i = j;
-        }
-    }
+    let (first, run_len) = (&s.first, &s.run_len);
 
     // 4. Trace faces.
     s.visited.clear();
@@ -247,7 +314,7 @@ pub(crate) fn extract(p: &CrackPattern, s: &mut FaceScratch) -> Vec<Fragment> {
             let twin = h ^ 1;
             let at = s.pos[twin as usize] as usize;
             let f = first[at] as usize;
-            let n = run_len[f] as usize;
+            let n = run_len[at] as usize;
             let next = f + (at - f + n - 1) % n;
             h = s.around[next].2;
             if h == start {

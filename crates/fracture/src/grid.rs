@@ -36,8 +36,12 @@ use glam::DVec2;
 
 use crate::math;
 
-/// log2 of the block side in cells.
-const BLOCK_SHIFT: i32 = 3;
+/// log2 of the block side in cells (a block is 2 × 2 sub-blocks of 8 × 8 cells, one 64-bit
+/// word of its mask each).
+const BLOCK_SHIFT: i32 = 4;
+/// A block's cells: word `2·sy + sx` for sub-block (sx, sy), bit `8·y + x` for the cell at
+/// (x, y) within it.
+type Mask = [u64; 4];
 /// log2 of the tile side in blocks.
 const TILE_SHIFT: i32 = 3;
 /// Blocks in a tile.
@@ -55,6 +59,24 @@ const MAX_FIXED_SLOPE: f64 = 1_048_576.0;
 const ROW_RUNS: [u64; 64] = runs(1);
 /// `COLUMN_RUNS[8·lo + hi]`: bits `8·lo ..= 8·hi` in steps of 8, a run along one column.
 const COLUMN_RUNS: [u64; 64] = runs(8);
+
+/// The shift of a run's bits for line `line` (0 to 15) of a band: its row (u is x) or
+/// column (u is y) within the sub-block.
+#[inline(always)]
+fn line_shift<const SWAP: bool>(line: i32) -> i32 {
+    if SWAP { line & 7 } else { 8 * (line & 7) }
+}
+
+/// The mask word of sub-block column `sc` along u (global, in 8-cell steps) and sub-block row
+/// `row` (0 or 1) across it.
+#[inline(always)]
+fn word<const SWAP: bool>(sc: i32, row: i32) -> usize {
+    (if SWAP {
+        2 * (sc & 1) + row
+    } else {
+        2 * row + (sc & 1)
+    }) as usize
+}
 
 const fn runs(stride: u32) -> [u64; 64] {
     let mut t = [0u64; 64];
@@ -87,7 +109,7 @@ pub(crate) struct Frame {
 /// the next entry of the block's chain (pool index + 1, 0 at the end).
 #[derive(Debug, Clone, Copy)]
 struct Entry {
-    mask: u64,
+    mask: Mask,
     id: u32,
     next: u32,
 }
@@ -175,7 +197,7 @@ impl Grid {
             bytes: self.directory.len() * 4
                 + self.table_tiles.len() * 4
                 + self.tables.len() * 4
-                + self.entries.len() * 16,
+                + self.entries.len() * core::mem::size_of::<Entry>(),
         }
     }
 
@@ -236,8 +258,7 @@ impl Grid {
         if w.is_nan() || w > MAX_FIXED_SLOPE {
             // Parallel to u, or nearly: every line's run is the whole u range.
             for r in r0..=r1 {
-                let shift = if SWAP { r & 7 } else { 8 * (r & 7) };
-                self.mark_run::<SWAP>(r >> BLOCK_SHIFT, shift, c_lo, c_hi, id, found);
+                self.mark_run::<SWAP>(r >> BLOCK_SHIFT, r & 15, c_lo, c_hi, id, found);
             }
             return;
         }
@@ -252,52 +273,59 @@ impl Grid {
         let span = fixed((1.0 + 2.0 * E) * w + 2.0 * E);
         let runs = if SWAP { &COLUMN_RUNS } else { &ROW_RUNS };
         let mut k = 0;
-        // Band by band (8 lines), each started from the exact ua in fixed point.
+        // Band by band (16 lines), each started from the exact ua in fixed point.
         while k <= count {
             let r = if rising { r0 + k } else { r1 - k };
             let band = r >> BLOCK_SHIFT;
-            let in_band = if rising { 7 - (r & 7) } else { r & 7 }.min(count - k) + 1;
+            let in_band = if rising { 15 - (r & 15) } else { r & 15 }.min(count - k) + 1;
             let mut u = fixed(base + f64::from(k) * w - E);
             k += in_band;
-            let mut ly = r & 7;
+            let mut ly = r & 15;
             let dly = if rising { 1 } else { -1 };
             let mut b_cur = i32::MIN;
-            let (mut cur, mut prev) = (0u64, 0u64);
+            let (mut cur, mut prev) = ([0u64; 4], [0u64; 4]);
             for _ in 0..in_band {
                 let lo = ((u >> 32) as i32).max(c_lo);
                 let hi = (((u + span) >> 32) as i32).min(c_hi);
                 u += step;
-                let shift = if SWAP { ly } else { 8 * ly };
+                let line = ly;
                 ly += dly;
                 if lo > hi {
                     continue;
                 }
                 if hi - lo >= 8 {
-                    self.mark_run::<SWAP>(band, shift, lo, hi, id, found);
+                    self.mark_run::<SWAP>(band, line, lo, hi, id, found);
                     continue;
                 }
-                let (bl, bh) = (lo >> BLOCK_SHIFT, hi >> BLOCK_SHIFT);
+                let (sl, sh) = (lo >> 3, hi >> 3);
+                let bh = sh >> 1;
                 if bh != b_cur {
                     // Along the segment, a new block: hand over the one before the current.
                     if bh == b_cur + 1 {
-                        self.flush2::<SWAP>(band, b_cur, 0, prev, id, found);
+                        self.flush2::<SWAP>(band, b_cur, &[0; 4], &prev, id, found);
                         prev = cur;
                     } else {
-                        self.flush2::<SWAP>(band, b_cur, cur, prev, id, found);
-                        prev = 0;
+                        self.flush2::<SWAP>(band, b_cur, &cur, &prev, id, found);
+                        prev = [0; 4];
                     }
-                    cur = 0;
+                    cur = [0; 4];
                     b_cur = bh;
                 }
+                let (shift, row) = (line_shift::<SWAP>(line), line >> 3);
                 let (l, h) = ((lo & 7) as usize, (hi & 7) as usize);
-                if bl == bh {
-                    cur |= runs[l * 8 + h] << shift;
+                if sl == sh {
+                    cur[word::<SWAP>(sl, row)] |= runs[l * 8 + h] << shift;
                 } else {
-                    prev |= runs[l * 8 + 7] << shift;
-                    cur |= runs[h] << shift;
+                    let a = runs[l * 8 + 7] << shift;
+                    if sl >> 1 == bh {
+                        cur[word::<SWAP>(sl, row)] |= a;
+                    } else {
+                        prev[word::<SWAP>(sl, row)] |= a;
+                    }
+                    cur[word::<SWAP>(sh, row)] |= runs[h] << shift;
                 }
             }
-            self.flush2::<SWAP>(band, b_cur, cur, prev, id, found);
+            self.flush2::<SWAP>(band, b_cur, &cur, &prev, id, found);
         }
     }
 
@@ -308,48 +336,54 @@ impl Grid {
         &mut self,
         band: i32,
         b_cur: i32,
-        cur: u64,
-        prev: u64,
+        cur: &Mask,
+        prev: &Mask,
         id: u32,
         found: &mut Vec<u32>,
     ) {
         let key = |b: i32| if SWAP { (band, b) } else { (b, band) };
-        if prev != 0 {
+        if *prev != [0; 4] {
             self.flush(key(b_cur - 1), prev, id, found);
         }
-        if cur != 0 {
+        if *cur != [0; 4] {
             self.flush(key(b_cur), cur, id, found);
         }
     }
 
-    /// Marks the run of cells `lo..=hi` along u (any length) on the line at `shift` in band
+    /// Marks the run of cells `lo..=hi` along u (any length) on line `line` (0 to 15) of band
     /// `band`, block by block.
     #[cold]
     #[inline(never)]
     fn mark_run<const SWAP: bool>(
         &mut self,
         band: i32,
-        shift: i32,
+        line: i32,
         lo: i32,
         hi: i32,
         id: u32,
         found: &mut Vec<u32>,
     ) {
         let runs = if SWAP { &COLUMN_RUNS } else { &ROW_RUNS };
+        let (shift, row) = (line_shift::<SWAP>(line), line >> 3);
         let mut c = lo;
         while c <= hi {
             let b = c >> BLOCK_SHIFT;
-            let end = hi.min((b << BLOCK_SHIFT) | 7);
-            let bits = runs[((c & 7) * 8 + (end & 7)) as usize] << shift;
-            self.flush(if SWAP { (band, b) } else { (b, band) }, bits, id, found);
-            c = end + 1;
+            let block_end = hi.min((b << BLOCK_SHIFT) | 15);
+            let mut m = [0u64; 4];
+            while c <= block_end {
+                let sc = c >> 3;
+                let end = block_end.min((sc << 3) | 7);
+                m[word::<SWAP>(sc, row)] |= runs[((c & 7) * 8 + (end & 7)) as usize] << shift;
+                c = end + 1;
+            }
+            self.flush(if SWAP { (band, b) } else { (b, band) }, &m, id, found);
         }
     }
 
     /// Adds the cells `bits` of block `(bx, by)` to edge `id`'s entry there (creating it) and
     /// appends the other edges sharing any of those cells to `found`.
     #[inline(never)]
-    fn flush(&mut self, (bx, by): (i32, i32), bits: u64, id: u32, found: &mut Vec<u32>) {
+    fn flush(&mut self, (bx, by): (i32, i32), bits: &Mask, id: u32, found: &mut Vec<u32>) {
         let t = ((by >> TILE_SHIFT) * self.tiles_x + (bx >> TILE_SHIFT)) as usize;
         let d = self.directory[t];
         let table = if d != 0 {
@@ -364,16 +398,23 @@ impl Grid {
         while i != 0 {
             let e = &mut self.entries[i as usize - 1];
             if e.id == id {
-                e.mask |= bits;
+                for (m, b) in e.mask.iter_mut().zip(bits) {
+                    *m |= b;
+                }
                 mine = true;
-            } else if e.mask & bits != 0 {
+            } else if (e.mask[0] & bits[0])
+                | (e.mask[1] & bits[1])
+                | (e.mask[2] & bits[2])
+                | (e.mask[3] & bits[3])
+                != 0
+            {
                 found.push(e.id);
             }
             i = e.next;
         }
         if !mine {
             self.entries.push(Entry {
-                mask: bits,
+                mask: *bits,
                 id,
                 next: head,
             });
@@ -402,11 +443,12 @@ impl Grid {
             return out;
         }
         let slot = (d - 1) as usize * TILE_BLOCKS + (((by & 7) << TILE_SHIFT) | (bx & 7)) as usize;
+        let word = (((cy >> 3) & 1) * 2 + ((cx >> 3) & 1)) as usize;
         let bit = 1u64 << (((cy & 7) << 3) | (cx & 7));
         let mut i = self.tables[slot];
         while i != 0 {
             let e = self.entries[i as usize - 1];
-            if e.mask & bit != 0 {
+            if e.mask[word] & bit != 0 {
                 out.push(e.id);
             }
             i = e.next;
