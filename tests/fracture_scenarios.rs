@@ -152,13 +152,14 @@ fn several_crack_trees_tile_the_pane() {
     assert!((sum - 2.0).abs() < 2e-9, "{sum}");
 }
 
-/// Memory grows with crack length, not grid area: an 8192² grid allocates only the cache lines
-/// (4 × 4 cells) and block tables the cracks touch, far below the 256 MiB of a dense `u32` grid.
+/// Memory grows with crack length, not grid area: an 8192² grid allocates only the block
+/// entries and tile tables the cracks touch, far below the 256 MiB of a dense `u32` grid.
 #[test]
 fn a_fine_grid_allocates_only_what_the_cracks_touch() {
     let pane = Outline::rectangle(1.0, 1.0).unwrap();
+    let a_c = 0.05;
     let p = FractureParams {
-        crack_length: 0.05,
+        crack_length: a_c,
         grid_resolution: 8192,
         ..FractureParams::DEFAULT
     };
@@ -172,22 +173,27 @@ fn a_fine_grid_allocates_only_what_the_cracks_touch() {
         100.0 * m.bytes as f64 / dense as f64
     );
     assert!(m.bytes < dense / 16, "{m:?}");
-    let length: f64 = pattern
+    // Every edge is marked up to its end plus at most the stretch marked ahead (and one round),
+    // the outline's sides once: that is the length drawn into the grid.
+    let cell = 1.0 / 8192.0;
+    let ahead = (fracture::growth::AHEAD_CELLS * cell).max(fracture::growth::AHEAD_ROUNDS * a_c);
+    let drawn: f64 = pattern
         .cracks()
         .iter()
-        .map(|c| (c.end - c.start).length())
+        .map(|c| ((c.end - c.start).length() + ahead + a_c).min(2f64.sqrt()))
         .sum::<f64>()
         + 4.0;
-    // A metre of crack enters at most √2 × 8192 cells. A 64-byte line holds 16 cells and a
-    // crack crosses a line in about three to four of them, so the lines and tables cost about
-    // 20 bytes per cell of crack: allow 32, plus the directory of 16 × 16-cell tiles (4 bytes
-    // per tile, whole lines of 4 × 4 tiles).
-    let cells = length * core::f64::consts::SQRT_2 * 8192.0;
-    let directory = (8194.0f64 / 64.0).ceil().powi(2) * 64.0;
-    let bound = 32.0 * cells + directory;
+    // A metre drawn crosses at most √2 × 8192 / 16 blocks of 16 × 16 cells (twice that with
+    // the cells within a millionth of a cell of a block side, plus the two end blocks of each
+    // stretch); each costs one 40-byte entry and at worst a whole tile's 260 bytes of table.
+    // Plus the directory: 4 bytes per 128 × 128-cell tile of the grid.
+    let stretches = pattern.cracks().len() as f64 * (1.0 + 2f64.sqrt() / ahead) + 4.0;
+    let blocks = 2.0 * drawn * 2f64.sqrt() * 8192.0 / 16.0 + 2.0 * stretches;
+    let directory = (8194.0f64 / 128.0).ceil().powi(2) * 4.0;
+    let bound = 300.0 * blocks + directory;
     assert!(
         (m.bytes as f64) < bound,
-        "{} bytes for {length} m of crack (bound {bound})",
+        "{} bytes for {drawn} m drawn (bound {bound})",
         m.bytes
     );
 }

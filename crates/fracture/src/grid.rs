@@ -8,16 +8,17 @@
 //!
 //! # Storage
 //!
-//! Cells are grouped in 8 × 8-cell *blocks*. A block holds a short chain of *entries*, one per
-//! edge that passed through it: the edge's id and a 64-bit mask of the block's cells it passed
-//! through (bit `8·y + x` for the cell at `(x, y)` within the block). A cell's occupants are
-//! the ids of the entries whose mask has its bit. A flat directory of 64 × 64-cell *tiles* (4
-//! bytes per tile, allocated zeroed so the operating system maps its pages only where cracks
-//! go) points to each touched tile's table of 64 block heads, and the tables and entries are
-//! appended to two pools in the order the cracks reach them. Memory therefore grows with the
-//! length of crack drawn, not with the grid's area: 16 bytes per block an edge crosses plus
-//! 256 bytes per tile touched; an 8192² grid costs a 64 KiB directory and a few MiB, never the
-//! 256 MiB of a dense `u32` array. The pools and the directory are kept between runs by
+//! Cells are grouped in 16 × 16-cell *blocks*. A block holds a short chain of *entries*, one
+//! per edge that passed through it: the edge's id and a 256-bit mask of the block's cells it
+//! passed through (four 64-bit words, one per 8 × 8 sub-block; bit `8·y + x` of a word for the
+//! cell at `(x, y)` within the sub-block). A cell's occupants are the ids of the entries whose
+//! mask has its bit. A flat directory of 128 × 128-cell *tiles* (4 bytes per tile, allocated
+//! zeroed so the operating system maps its pages only where cracks go) points to each touched
+//! tile's table of 64 block heads, and the tables and entries are appended to two pools in the
+//! order the cracks reach them. Memory therefore grows with the length of crack drawn, not with
+//! the grid's area: 40 bytes per block an edge crosses plus 256 bytes per tile touched; an
+//! 8192² grid costs a 16 KiB directory and a few MiB, never the 256 MiB of a dense `u32`
+//! array. The pools and the directory are kept between runs by
 //! [`Fracturer`](crate::Fracturer); a reset clears exactly the directory entries in use.
 //!
 //! # Marking
@@ -135,10 +136,10 @@ pub(crate) struct Grid {
 pub struct GridMemory {
     /// Cells along x and y, including the one-cell margin on every side.
     pub cells: (u32, u32),
-    /// 64 × 64-cell tiles the cracks touched (each has a 256-byte table of block heads).
+    /// 128 × 128-cell tiles the cracks touched (each has a 256-byte table of block heads).
     pub tiles: usize,
-    /// Bytes in use: the tile directory, the block tables and the block entries (16 bytes
-    /// per edge per 8 × 8-cell block it crossed).
+    /// Bytes in use: the tile directory, the block tables and the block entries (40 bytes
+    /// per edge per 16 × 16-cell block it crossed).
     pub bytes: usize,
 }
 
@@ -225,7 +226,7 @@ impl Grid {
     /// u ∈ [ua, ua + span], and its cells from floor(ua − E) to floor(ua + span + E) form one
     /// run. Successive lines come in the order of increasing u, so their runs move along the
     /// segment by whole blocks: two block masks (the current block along u and the one before
-    /// it) collect the runs of the current band of 8 lines, and are handed to
+    /// it) collect the runs of the current band of 16 lines, and are handed to
     /// [`flush`](Self::flush) when the band or the block changes. ua steps by a constant per
     /// line in 32.32 fixed point, restarted from the exact value in every band (so its error
     /// stays below 1e-8 cells, far inside E).

@@ -17,11 +17,14 @@
 //!   The stochastic variations of §3.4 perturb each fork's angle and let straight extensions
 //!   *wiggle*.
 //! - **Collisions** ([`grid`]): the paper's "bit bucket" — an occupancy grid whose cells hold
-//!   the ids of the edges that crossed them. Edges advance cell by cell, so no collision is
-//!   skipped, and the hit point is the exact segment intersection, snapped onto the hit edge so
-//!   both share one vertex. Only the colliding edge stops. The grid is sparse (cache lines of
-//!   4 × 4 cells allocated on first touch, in touch order): memory follows the crack length,
-//!   not the grid area.
+//!   the ids of the edges that crossed them. Growth runs in continuous time (every tip at the
+//!   same speed, a_c per round), each edge marked in the grid a stretch ahead of its tip, so
+//!   two edges that meet share a marked cell before the later one gets there: no collision is
+//!   skipped, and the later arrival stops exactly on the other (the exact segment
+//!   intersection, snapped onto the hit edge so both share one vertex). Only the colliding
+//!   edge stops. The pattern does not depend on the grid's resolution, only the work does. The
+//!   grid is sparse (16 × 16-cell blocks of (edge, cell mask) entries allocated on first touch,
+//!   in touch order): memory follows the crack length, not the grid area.
 //! - **Fragments** ([`arrangement`]): the faces of the planar arrangement of cracks and outline,
 //!   found by cutting edges at their (known) hit points, pruning dangling branches and tracing
 //!   faces in a half-edge graph. Each fragment records the round in which it closed.
