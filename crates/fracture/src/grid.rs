@@ -23,7 +23,7 @@
 //!
 //! # Marking
 //!
-//! [`Grid::mark_segment`] marks every cell a segment passes through or within a millionth of a
+//! Marking a segment sets every cell it passes through or within a millionth of a
 //! cell of (so that floating-point ties at cell sides and corners never lose a cell), and
 //! reports the other edges it finds in those cells. Two segments that cross therefore always
 //! share a marked cell, whichever is marked first. The cells are found row by row across the
