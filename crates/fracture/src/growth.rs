@@ -325,7 +325,9 @@ impl Run<'_> {
         self.live += 1;
         // Marked before the next collisions run: edges born at the end of round r (forks)
         // or at the start of round r + 1 (wiggles) by the start of round r + 1.
-        let next = self.round + u32::from(birth >= round_end(self.round, self.a_c));
+        let next = self
+            .round
+            .saturating_add(u32::from(birth >= round_end(self.round, self.a_c)));
         self.schedule(next, id);
         id
     }
@@ -358,7 +360,7 @@ impl Run<'_> {
                 let k = ((to + ray.birth) / self.a_c - 0.5 - 1e-9) as u32;
                 next = next.max(k.saturating_add(1));
             }
-            self.schedule(next.min(round + ring as u32 - 1), id);
+            self.schedule(next.min(round.saturating_add(ring as u32 - 1)), id);
         }
         now.clear();
         self.due_now = now;
@@ -993,26 +995,43 @@ mod exactness {
     #[test]
     fn the_pattern_depends_neither_on_the_stretch_marked_ahead_nor_on_the_grid() {
         let o = Outline::rectangle(1.0, 1.0).unwrap();
-        let p = FractureParams {
-            crack_length: 0.000634,
-            direction_deg: Some(0.0),
-            ..FractureParams::DEFAULT
-        };
+        // The bench's pattern (straight cracks on a lattice of directions, many ties), and a
+        // stochastic one (angle variation, wiggles, a random first direction).
+        let sets = [
+            FractureParams {
+                crack_length: 0.000634,
+                direction_deg: Some(0.0),
+                ..FractureParams::DEFAULT
+            },
+            FractureParams {
+                crack_length: 0.004,
+                direction_deg: None,
+                angle_variation_deg: 20.0,
+                wiggle_probability: 0.3,
+                wiggle_angle_deg: 20.0,
+                grid_resolution: 1024,
+                seed: 5,
+                ..FractureParams::DEFAULT
+            },
+        ];
         let mut f = Fracturer::new();
-        let base = f.grow(&o, &p).unwrap();
-        for scale in [0.05, 3.0] {
-            let other = f.grow_with(&o, &p, scale).unwrap();
-            assert_eq!(first_difference(&base, &other), None, "scale {scale}");
-            assert_eq!(base.cracks().len(), other.cracks().len());
-        }
-        for grid in [512, 8192] {
-            let q = FractureParams {
-                grid_resolution: grid,
-                ..p.clone()
-            };
-            let other = f.grow(&o, &q).unwrap();
-            assert_eq!(first_difference(&base, &other), None, "grid {grid}");
-            assert_eq!(base.cracks().len(), other.cracks().len());
+        for p in sets {
+            let base = f.grow(&o, &p).unwrap();
+            assert!(base.cracks().len() > 100);
+            for scale in [0.05, 3.0] {
+                let other = f.grow_with(&o, &p, scale).unwrap();
+                assert_eq!(first_difference(&base, &other), None, "scale {scale}");
+                assert_eq!(base.cracks().len(), other.cracks().len());
+            }
+            for grid in [256, 512, 8192] {
+                let q = FractureParams {
+                    grid_resolution: grid,
+                    ..p.clone()
+                };
+                let other = f.grow(&o, &q).unwrap();
+                assert_eq!(first_difference(&base, &other), None, "grid {grid}");
+                assert_eq!(base.cracks().len(), other.cracks().len());
+            }
         }
     }
 }
