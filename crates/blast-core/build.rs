@@ -35,21 +35,10 @@ struct Fit {
     segments: &'static [Segment],
 }
 
-const MAX_TERMS: usize = 15;
-
-const fn pad(c: &[f64]) -> [f64; MAX_TERMS] {
-    let mut out = [0.0; MAX_TERMS];
-    let mut i = 0;
-    while i < c.len() {
-        out[i] = c[i];
-        i += 1;
-    }
-    out
-}
-
 #[path = "src/curves/kb1984.rs"]
 #[allow(dead_code)]
 mod kb1984;
+use kb1984::MAX_TERMS;
 
 /// Cells per octave, as a power of two.
 const GRID_BITS: u32 = 4;

@@ -116,6 +116,7 @@ use crate::math::{cbrt, exp10, log10_fast, log10_normal};
 use crate::rankine_hugoniot as rh;
 
 mod kb1984;
+use kb1984::MAX_TERMS;
 
 /// Double-double arithmetic, shared with the build script, for the tests of the tables.
 #[cfg(test)]
@@ -455,20 +456,6 @@ pub(crate) struct Segment {
     k1: f64,
     /// C_0, C_1, ..., padded with zeros to [`MAX_TERMS`].
     c: [f64; MAX_TERMS],
-}
-
-/// The most coefficients of any fit (the surface-burst shock velocity, C_0..C_14).
-pub(crate) const MAX_TERMS: usize = 15;
-
-/// `c` padded with zeros to [`MAX_TERMS`] (at compile time, for the coefficient tables).
-pub(crate) const fn pad(c: &[f64]) -> [f64; MAX_TERMS] {
-    let mut out = [0.0; MAX_TERMS];
-    let mut i = 0;
-    while i < c.len() {
-        out[i] = c[i];
-        i += 1;
-    }
-    out
 }
 
 impl Segment {

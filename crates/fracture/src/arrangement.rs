@@ -52,17 +52,15 @@ pub(crate) struct FaceScratch {
     /// Half-edges sorted around their origin, vertex by vertex: (origin, pseudo-angle,
     /// half-edge id).
     around: Vec<(u32, f64, u32)>,
-    /// Where each vertex's run in `around` starts and how long it is (by position in
-    /// `around`).
-    first: Vec<u32>,
-    run_len: Vec<u32>,
+    /// Where each vertex's run in `around` starts (one more entry at the end).
+    run_start: Vec<u32>,
     /// Position of each half-edge in `around`.
     pos: Vec<u32>,
     visited: Vec<bool>,
     ring: Vec<u32>,
     /// Bucket counts for [`bucket_by`].
     counts: Vec<u32>,
-    /// A spare buffer (the unsorted segments), kept for its allocation.
+    /// The unsorted segments' buffer, swapped with `segs`, kept for its allocation.
     spare: Vec<[u32; 2]>,
 }
 
@@ -185,7 +183,7 @@ pub(crate) fn extract(p: &CrackPattern, s: &mut FaceScratch) -> Vec<Fragment> {
     }
     s.segs.retain(|g| g[0] != g[1]);
     // Sorted (by first then second vertex, as `sort_unstable` would) and deduplicated.
-    let segs = core::mem::take(&mut s.segs);
+    let segs = core::mem::replace(&mut s.segs, core::mem::take(&mut s.spare));
     bucket_by(
         &mut s.segs,
         &mut s.counts,
@@ -252,8 +250,7 @@ pub(crate) fn extract(p: &CrackPattern, s: &mut FaceScratch) -> Vec<Fragment> {
     // vertex by vertex from the incidence lists (a vertex has a handful of edges, so an
     // insertion sort each, not one sort of them all).
     s.around.clear();
-    s.first.clear();
-    s.run_len.clear();
+    s.run_start.clear();
     for v in 0..nv {
         let (lo, hi) = (s.offsets[v] as usize, s.offsets[v + 1] as usize);
         let start = s.around.len();
@@ -281,18 +278,14 @@ pub(crate) fn extract(p: &CrackPattern, s: &mut FaceScratch) -> Vec<Fragment> {
             }
             s.around[i] = (v as u32, key, h);
         }
-        let n = (s.around.len() - start) as u32;
-        for _ in 0..n {
-            s.first.push(start as u32);
-            s.run_len.push(n);
-        }
+        s.run_start.push(start as u32);
     }
+    s.run_start.push(s.around.len() as u32);
     s.pos.clear();
     s.pos.resize(2 * ns, u32::MAX);
     for (i, &(_, _, h)) in s.around.iter().enumerate() {
         s.pos[h as usize] = i as u32;
     }
-    let (first, run_len) = (&s.first, &s.run_len);
 
     // 4. Trace faces.
     s.visited.clear();
@@ -313,8 +306,11 @@ pub(crate) fn extract(p: &CrackPattern, s: &mut FaceScratch) -> Vec<Fragment> {
             // next(h): around tip(h), the half-edge before twin(h) counter-clockwise.
             let twin = h ^ 1;
             let at = s.pos[twin as usize] as usize;
-            let f = first[at] as usize;
-            let n = run_len[at] as usize;
+            let v = s.around[at].0 as usize;
+            let (f, n) = (
+                s.run_start[v] as usize,
+                (s.run_start[v + 1] - s.run_start[v]) as usize,
+            );
             let next = f + (at - f + n - 1) % n;
             h = s.around[next].2;
             if h == start {

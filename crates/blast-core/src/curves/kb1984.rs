@@ -7,7 +7,22 @@
 //!
 //! Units of Y: pressures kPa; impulses kPa·ms/kg^(1/3); times ms/kg^(1/3); shock velocity m/ms.
 
-use super::{Fit, Segment, pad};
+use super::{Fit, Segment};
+
+/// The most coefficients of any fit (the surface-burst shock velocity, C_0..C_14).
+pub(crate) const MAX_TERMS: usize = 15;
+
+/// `c` padded with zeros to [`MAX_TERMS`] (at compile time, for the coefficient tables). Here,
+/// with the tables, so that the build script, which includes this file, shares it.
+pub(crate) const fn pad(c: &[f64]) -> [f64; MAX_TERMS] {
+    let mut out = [0.0; MAX_TERMS];
+    let mut i = 0;
+    while i < c.len() {
+        out[i] = c[i];
+        i += 1;
+    }
+    out
+}
 
 /// Free-air burst, incident pressure, kPa.
 pub(super) const FREE_AIR_SIDE_ON_OVERPRESSURE: Fit = Fit {
