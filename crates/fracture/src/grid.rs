@@ -55,46 +55,153 @@ const FIXED_ONE: f64 = 4_294_967_296.0;
 /// Steeper than this (u per unit of v) a segment is treated as parallel to its major axis
 /// (keeps the fixed-point values far from overflow).
 const MAX_FIXED_SLOPE: f64 = 1_048_576.0;
+/// Longer segments (cells along the major axis) are marked in pieces of at most this length,
+/// so that a band's runs fit the accumulator.
+const PIECE_CELLS: f64 = 240.0;
+/// Bytes of the band accumulator of [`Grid::raster`]: a 64-bit mask word per 8-cell
+/// sub-block along u and per half band (8 lines), for the `PIECE_CELLS + 2` cells of a piece
+/// from the start of its first block and one more block, rounded up to a power of two.
+const ACC_BYTES: usize = 1024;
+const _: () = assert!(16 * ((PIECE_CELLS as usize + 2 + 15) / 8 + 2) + 16 <= ACC_BYTES);
 
-/// `ROW_RUNS[8·lo + hi]`: bits `lo..=hi` (0 where lo > hi), a run along one row of a block.
-const ROW_RUNS: [u64; 64] = runs(1);
-/// `COLUMN_RUNS[8·lo + hi]`: bits `8·lo ..= 8·hi` in steps of 8, a run along one column.
-const COLUMN_RUNS: [u64; 64] = runs(8);
-
-/// The shift of a run's bits for line `line` (0 to 15) of a band: its row (u is x) or
-/// column (u is y) within the sub-block.
-#[inline(always)]
-fn line_shift<const SWAP: bool>(line: i32) -> i32 {
-    if SWAP { line & 7 } else { 8 * (line & 7) }
-}
-
-/// The mask word of sub-block column `sc` along u (global, in 8-cell steps) and sub-block row
-/// `row` (0 or 1) across it.
-#[inline(always)]
-fn word<const SWAP: bool>(sc: i32, row: i32) -> usize {
-    (if SWAP {
-        2 * (sc & 1) + row
-    } else {
-        2 * row + (sc & 1)
-    }) as usize
-}
-
-const fn runs(stride: u32) -> [u64; 64] {
-    let mut t = [0u64; 64];
-    let mut lo = 0;
-    while lo < 8 {
-        let mut hi = lo;
-        while hi < 8 {
-            let mut b = lo;
-            while b <= hi {
-                t[lo * 8 + hi] |= 1u64 << (b as u32 * stride);
-                b += 1;
-            }
-            hi += 1;
+/// `RUN16[16·l + h]`: bits `l..=h` (0 where l > h) of a 16-bit window, the cells of a run
+/// that starts `l` cells into an 8-cell sub-block and ends `h` cells after that sub-block's
+/// start (within it or the next one).
+const RUN16: [u16; 128] = {
+    let mut t = [0u16; 128];
+    let mut l = 0;
+    while l < 8 {
+        let mut h = l;
+        while h < 16 {
+            t[16 * l + h] = ((2u32 << h) - (1u32 << l)) as u16;
+            h += 1;
         }
-        lo += 1;
+        l += 1;
     }
     t
+};
+
+/// `SPREAD[b]`: bit `8·i` set for every bit `i` of `b` (a run along a row turned into the same
+/// run along a column).
+const SPREAD: [u64; 256] = {
+    let mut t = [0u64; 256];
+    let mut b = 0;
+    while b < 256 {
+        let mut i = 0;
+        while i < 8 {
+            if b & (1 << i) != 0 {
+                t[b] |= 1u64 << (8 * i);
+            }
+            i += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// The accumulator word at byte offset `i` (a multiple of 8, below [`ACC_BYTES`]).
+#[inline(always)]
+fn acc_word(acc: &[u8; ACC_BYTES], i: usize) -> u64 {
+    let i = i & (ACC_BYTES - 8);
+    let mut b = [0; 8];
+    b.copy_from_slice(&acc[i..i + 8]);
+    u64::from_le_bytes(b)
+}
+
+/// ORs `bits` into the accumulator word at byte offset `i` (a multiple of 8).
+#[inline(always)]
+fn acc_or(acc: &mut [u8; ACC_BYTES], i: usize, bits: u64) {
+    let i = i & (ACC_BYTES - 8);
+    let w = acc_word(acc, i) | bits;
+    acc[i..i + 8].copy_from_slice(&w.to_le_bytes());
+}
+
+/// The line parameters of [`Grid::raster`], in 32.32 fixed point: u advances by `step` from
+/// line to line and a line's run covers `span` after its start, clamped to cells
+/// `c_lo..=c_hi`.
+struct Lines {
+    step: i64,
+    span: i64,
+    c_lo: i32,
+    c_hi: i32,
+}
+
+/// Writes the runs of lines `from` to `to` (0 to 15, within one band; upwards if `RISING`)
+/// into the accumulator, sub-blocks counted from cell `c0`; the first line starts at `u`.
+/// Returns where the next line starts.
+///
+/// A run of up to 16 cells from the start of its first sub-block is one table look-up and
+/// two writes: for rows (u is x) the line's byte in the words of its two sub-blocks, for
+/// columns (u is y) its bit in every byte of them.
+#[inline(never)]
+fn band_runs<const SWAP: bool, const RISING: bool>(
+    acc: &mut [u8; ACC_BYTES],
+    lines: &Lines,
+    mut u: i64,
+    c0: i32,
+    from: i32,
+    to: i32,
+) -> i64 {
+    let Lines {
+        step,
+        span,
+        c_lo,
+        c_hi,
+    } = *lines;
+    let mut ly = from;
+    loop {
+        let lo = ((u >> 32) as i32).max(c_lo);
+        let hi = (((u + span) >> 32) as i32).min(c_hi);
+        u += step;
+        if lo <= hi {
+            let start = lo & !7;
+            let rel = hi - start;
+            if rel > 15 {
+                long_run::<SWAP>(acc, lo, hi, c0, ly);
+            } else {
+                let m = RUN16[((16 * (lo & 7) + rel) & 127) as usize];
+                let off = 2 * (start - c0) as usize;
+                if SWAP {
+                    let off = off + 8 * (ly as usize >> 3);
+                    let x = ly & 7;
+                    acc_or(acc, off, SPREAD[usize::from(m & 0xff)] << x);
+                    acc_or(acc, off + 16, SPREAD[usize::from(m >> 8)] << x);
+                } else {
+                    let off = off + ly as usize;
+                    acc[off & (ACC_BYTES - 1)] = m as u8;
+                    acc[(off + 16) & (ACC_BYTES - 1)] = (m >> 8) as u8;
+                }
+            }
+        }
+        if ly == to {
+            return u;
+        }
+        ly = if RISING { ly + 1 } else { ly - 1 };
+    }
+}
+
+/// A run of more than 16 cells from the start of its first sub-block (near the major axis):
+/// the line's bits in every sub-block from `lo`'s to `hi`'s, in the accumulator of
+/// [`Grid::raster`] counted from cell `c0`.
+#[cold]
+#[inline(never)]
+fn long_run<const SWAP: bool>(acc: &mut [u8; ACC_BYTES], lo: i32, hi: i32, c0: i32, line: i32) {
+    let mut start = lo & !7;
+    while start <= hi {
+        let (l, h) = ((lo - start).max(0), (hi - start).min(7));
+        let bits = ((2u32 << h) - (1u32 << l)) as u8;
+        let off = 2 * (start - c0) as usize;
+        if SWAP {
+            acc_or(
+                acc,
+                off + 8 * (line as usize >> 3),
+                SPREAD[usize::from(bits)] << (line & 7),
+            );
+        } else {
+            acc[(off + line as usize) & (ACC_BYTES - 1)] = bits;
+        }
+        start += 8;
+    }
 }
 
 /// The cell geometry of a grid: where it is and how fine.
@@ -129,6 +236,9 @@ pub(crate) struct Grid {
     tables: Vec<u32>,
     /// Block entries.
     entries: Vec<Entry>,
+    /// The band accumulator of [`raster`](Self::raster) ([`ACC_BYTES`] bytes, zero between
+    /// bands).
+    acc: Vec<u8>,
 }
 
 /// What a grid costs in memory.
@@ -174,6 +284,8 @@ impl Grid {
         self.tables.clear();
         self.entries.clear();
         self.tiles_x = tiles_x;
+        self.acc.clear();
+        self.acc.resize(ACC_BYTES, 0);
         self.frame = Some(Frame {
             origin: lo - DVec2::splat(cell),
             inv_cell: 1.0 / cell,
@@ -211,6 +323,30 @@ impl Grid {
         let a = (p - f.origin) * f.inv_cell;
         let b = (q - f.origin) * f.inv_cell;
         let d = b - a;
+        let major = d.x.abs().max(d.y.abs());
+        // Long segments in pieces that share their ends (NaN makes one piece).
+        let pieces = if major > PIECE_CELLS {
+            (major / PIECE_CELLS).ceil().min(f64::from(1u32 << 20)) as u32
+        } else {
+            1
+        };
+        let mut start = a;
+        for i in 1..=pieces {
+            let end = if i == pieces {
+                b
+            } else {
+                a + d * (f64::from(i) / f64::from(pieces))
+            };
+            self.mark_cells(start, end, f, id, found);
+            start = end;
+        }
+    }
+
+    /// [`mark_segment`](Self::mark_segment) in cell coordinates, for at most [`PIECE_CELLS`]
+    /// along the major axis.
+    #[inline(always)]
+    fn mark_cells(&mut self, a: DVec2, b: DVec2, f: Frame, id: u32, found: &mut Vec<u32>) {
+        let d = b - a;
         if d.x.abs() >= d.y.abs() {
             self.raster::<false>([a.x, a.y, b.x, b.y], [f.nx, f.ny], id, found);
         } else {
@@ -219,17 +355,17 @@ impl Grid {
     }
 
     /// [`mark_segment`](Self::mark_segment) in (major, minor) cell coordinates: `[u0, v0, u1,
-    /// v1]` with |u1 − u0| ≥ |v1 − v0|, `n` = cells along (u, v). `SWAP`: u is y.
+    /// v1]` with |u1 − u0| ≥ |v1 − v0| and |u1 − u0| ≤ [`PIECE_CELLS`], `n` = cells along
+    /// (u, v). `SWAP`: u is y.
     ///
     /// The segment's cells are taken *line by line* across its minor axis: line `r` (a row of
     /// cells when u is x, a column when u is y) is crossed, with the margin E, over
     /// u ∈ [ua, ua + span], and its cells from floor(ua − E) to floor(ua + span + E) form one
-    /// run. Successive lines come in the order of increasing u, so their runs move along the
-    /// segment by whole blocks: two block masks (the current block along u and the one before
-    /// it) collect the runs of the current band of 16 lines, and are handed to
-    /// [`flush`](Self::flush) when the band or the block changes. ua steps by a constant per
-    /// line in 32.32 fixed point, restarted from the exact value in every band (so its error
-    /// stays below 1e-8 cells, far inside E).
+    /// run. The lines of one band of 16 (one row of blocks) write their runs into an
+    /// accumulator of mask words ([`band_runs`]), then every block the band crossed is handed
+    /// to [`flush_band`](Self::flush_band) once. ua steps by a constant per line in 32.32 fixed point:
+    /// over the at most `PIECE_CELLS + 2` lines of a piece its error stays below 1e-7 cells,
+    /// far inside E.
     #[inline(always)]
     fn raster<const SWAP: bool>(
         &mut self,
@@ -255,144 +391,115 @@ impl Grid {
         let (c_lo, c_hi) = (cell_of(u0 - E, n[0]), cell_of(u1 + E, n[0]));
         // u per unit of v (at least 1, since u is the major axis).
         let w = ((u1 - u0) / (v1 - v0)).abs();
-        let count = r1 - r0;
-        if w.is_nan() || w > MAX_FIXED_SLOPE {
-            // Parallel to u, or nearly: every line's run is the whole u range.
-            for r in r0..=r1 {
-                self.mark_run::<SWAP>(r >> BLOCK_SHIFT, r & 15, c_lo, c_hi, id, found);
-            }
-            return;
-        }
-        // Line k (the k-th in the order of increasing u) is entered at ua = base + k·w.
-        let base = if rising {
-            u0 + (f64::from(r0) - E - v0) * w
-        } else {
-            u0 + (v0 - f64::from(r1) - 1.0 - E) * w
-        };
         let fixed = |x: f64| (x * FIXED_ONE) as i64;
-        let step = fixed(w);
-        let span = fixed((1.0 + 2.0 * E) * w + 2.0 * E);
-        let runs = if SWAP { &COLUMN_RUNS } else { &ROW_RUNS };
-        let mut k = 0;
-        // Band by band (16 lines), each started from the exact ua in fixed point.
-        while k <= count {
-            let r = if rising { r0 + k } else { r1 - k };
-            let band = r >> BLOCK_SHIFT;
-            let in_band = if rising { 15 - (r & 15) } else { r & 15 }.min(count - k) + 1;
-            let mut u = fixed(base + f64::from(k) * w - E);
-            k += in_band;
-            let mut ly = r & 15;
-            let dly = if rising { 1 } else { -1 };
-            let mut b_cur = i32::MIN;
-            let (mut cur, mut prev) = ([0u64; 4], [0u64; 4]);
-            for _ in 0..in_band {
-                let lo = ((u >> 32) as i32).max(c_lo);
-                let hi = (((u + span) >> 32) as i32).min(c_hi);
-                u += step;
-                let line = ly;
-                ly += dly;
-                if lo > hi {
-                    continue;
-                }
-                if hi - lo >= 8 {
-                    self.mark_run::<SWAP>(band, line, lo, hi, id, found);
-                    continue;
-                }
-                let (sl, sh) = (lo >> 3, hi >> 3);
-                let bh = sh >> 1;
-                if bh != b_cur {
-                    // Along the segment, a new block: hand over the one before the current.
-                    if bh == b_cur + 1 {
-                        self.flush2::<SWAP>(band, b_cur, &[0; 4], &prev, id, found);
-                        prev = cur;
-                    } else {
-                        self.flush2::<SWAP>(band, b_cur, &cur, &prev, id, found);
-                        prev = [0; 4];
-                    }
-                    cur = [0; 4];
-                    b_cur = bh;
-                }
-                let (shift, row) = (line_shift::<SWAP>(line), line >> 3);
-                let (l, h) = ((lo & 7) as usize, (hi & 7) as usize);
-                if sl == sh {
-                    cur[word::<SWAP>(sl, row)] |= runs[l * 8 + h] << shift;
-                } else {
-                    let a = runs[l * 8 + 7] << shift;
-                    if sl >> 1 == bh {
-                        cur[word::<SWAP>(sl, row)] |= a;
-                    } else {
-                        prev[word::<SWAP>(sl, row)] |= a;
-                    }
-                    cur[word::<SWAP>(sh, row)] |= runs[h] << shift;
-                }
-            }
-            self.flush2::<SWAP>(band, b_cur, &cur, &prev, id, found);
-        }
-    }
-
-    /// Flushes the two block masks of [`raster`](Self::raster): `cur` of block `b_cur` along u
-    /// and `prev` of the block before it, in the band of lines `band`.
-    #[inline(always)]
-    fn flush2<const SWAP: bool>(
-        &mut self,
-        band: i32,
-        b_cur: i32,
-        cur: &Mask,
-        prev: &Mask,
-        id: u32,
-        found: &mut Vec<u32>,
-    ) {
-        let key = |b: i32| if SWAP { (band, b) } else { (b, band) };
-        if *prev != [0; 4] {
-            self.flush(key(b_cur - 1), prev, id, found);
-        }
-        if *cur != [0; 4] {
-            self.flush(key(b_cur), cur, id, found);
-        }
-    }
-
-    /// Marks the run of cells `lo..=hi` along u (any length) on line `line` (0 to 15) of band
-    /// `band`, block by block.
-    #[cold]
-    #[inline(never)]
-    fn mark_run<const SWAP: bool>(
-        &mut self,
-        band: i32,
-        line: i32,
-        lo: i32,
-        hi: i32,
-        id: u32,
-        found: &mut Vec<u32>,
-    ) {
-        let runs = if SWAP { &COLUMN_RUNS } else { &ROW_RUNS };
-        let (shift, row) = (line_shift::<SWAP>(line), line >> 3);
-        let mut c = lo;
-        while c <= hi {
-            let b = c >> BLOCK_SHIFT;
-            let block_end = hi.min((b << BLOCK_SHIFT) | 15);
-            let mut m = [0u64; 4];
-            while c <= block_end {
-                let sc = c >> 3;
-                let end = block_end.min((sc << 3) | 7);
-                m[word::<SWAP>(sc, row)] |= runs[((c & 7) * 8 + (end & 7)) as usize] << shift;
-                c = end + 1;
-            }
-            self.flush(if SWAP { (band, b) } else { (b, band) }, &m, id, found);
-        }
-    }
-
-    /// Adds the cells `bits` of block `(bx, by)` to edge `id`'s entry there (creating it) and
-    /// appends the other edges sharing any of those cells to `found`.
-    #[inline(never)]
-    fn flush(&mut self, (bx, by): (i32, i32), bits: &Mask, id: u32, found: &mut Vec<u32>) {
-        let t = ((by >> TILE_SHIFT) * self.tiles_x + (bx >> TILE_SHIFT)) as usize;
-        let d = self.directory[t];
-        let table = if d != 0 {
-            d - 1
+        // The first line (in the order of increasing u) is entered at ua, and each next one w
+        // further on; a line's run is [ua − E, ua + span] before clamping to [c_lo, c_hi].
+        // Parallel to u, or nearly, every line's run is the whole u range.
+        let (mut u, step, span) = if w.is_nan() || w > MAX_FIXED_SLOPE {
+            (i64::from(c_lo) << 32, 0, i64::from(c_hi - c_lo) << 32)
         } else {
-            self.allocate_table(t)
+            let ua = if rising {
+                u0 + (f64::from(r0) - E - v0) * w
+            } else {
+                u0 + (v0 - f64::from(r1) - 1.0 - E) * w
+            };
+            (
+                fixed(ua - E),
+                fixed(w),
+                fixed((1.0 + 2.0 * E) * w + 2.0 * E),
+            )
         };
-        let slot = table as usize * TILE_BLOCKS + (((by & 7) << TILE_SHIFT) | (bx & 7)) as usize;
+        let line = Lines {
+            step,
+            span,
+            c_lo,
+            c_hi,
+        };
+        let mut acc_vec = core::mem::take(&mut self.acc);
+        let acc: &mut [u8; ACC_BYTES] = (&mut acc_vec[..])
+            .try_into()
+            .expect("accumulator sized at reset");
+        let (mut r, last) = if rising { (r0, r1) } else { (r1, r0) };
+        // Band by band (16 lines).
+        loop {
+            let band = r >> BLOCK_SHIFT;
+            let (end, next) = if rising {
+                let end = (r | 15).min(last);
+                (end, end + 1)
+            } else {
+                let end = (r & !15).max(last);
+                (end, end - 1)
+            };
+            // Runs only move on along u: the band's sub-blocks are counted from the block
+            // of its first run.
+            let c0 = ((u >> 32) as i32).max(c_lo) & !15;
+            let (from, to) = (r & 15, end & 15);
+            u = if rising {
+                band_runs::<SWAP, true>(acc, &line, u, c0, from, to)
+            } else {
+                band_runs::<SWAP, false>(acc, &line, u, c0, from, to)
+            };
+            // Every block of the band from the first run's to the last's (runs end in
+            // order along u too).
+            let last_hi = (((u - step + span) >> 32) as i32).min(c_hi);
+            let blocks = ((last_hi - c0) >> BLOCK_SHIFT) + 1;
+            self.flush_band::<SWAP>(acc, band, c0 >> BLOCK_SHIFT, blocks, id, found);
+            if end == last {
+                break;
+            }
+            r = next;
+        }
+        self.acc = acc_vec;
+    }
+
+    /// Hands the accumulator's `blocks` blocks (the first is block `b0` along u) of band
+    /// `band` to their entries ([`add`](Self::add)), and clears them.
+    #[inline(never)]
+    fn flush_band<const SWAP: bool>(
+        &mut self,
+        acc: &mut [u8; ACC_BYTES],
+        band: i32,
+        b0: i32,
+        blocks: i32,
+        id: u32,
+        found: &mut Vec<u32>,
+    ) {
+        // The table of the tile the last block was in.
+        let mut tile = usize::MAX;
+        let mut table = 0;
+        for b in 0..blocks {
+            let i = (32 * b as usize) & (ACC_BYTES - 32);
+            // Accumulator words are (sub-block along u, half band); mask words are
+            // (sub-block row, sub-block column).
+            let a = [
+                acc_word(acc, i),
+                acc_word(acc, i + 8),
+                acc_word(acc, i + 16),
+                acc_word(acc, i + 24),
+            ];
+            acc[i..i + 32].fill(0);
+            let m = if SWAP { a } else { [a[0], a[2], a[1], a[3]] };
+            if m == [0; 4] {
+                continue;
+            }
+            let (bx, by) = if SWAP { (band, b0 + b) } else { (b0 + b, band) };
+            let t = ((by >> TILE_SHIFT) * self.tiles_x + (bx >> TILE_SHIFT)) as usize;
+            if t != tile {
+                tile = t;
+                table = match self.directory[t] {
+                    0 => self.allocate_table(t),
+                    d => d - 1,
+                } as usize;
+            }
+            let slot = table * TILE_BLOCKS + (((by & 7) << TILE_SHIFT) | (bx & 7)) as usize;
+            self.add(slot, &m, id, found);
+        }
+    }
+
+    /// Adds the cells `bits` of the block at `slot` of the tables to edge `id`'s entry there
+    /// (creating it) and appends the other edges sharing any of those cells to `found`.
+    #[inline(always)]
+    fn add(&mut self, slot: usize, bits: &Mask, id: u32, found: &mut Vec<u32>) {
         let head = self.tables[slot];
         let mut i = head;
         let mut mine = false;
@@ -545,6 +652,66 @@ mod tests {
                     assert!(marked || !inside, "{p} {q}: cell ({cx}, {cy}) missed");
                 }
             }
+        }
+    }
+
+    /// Cells marked by all edges together (with repeats).
+    fn marked_cells(g: &Grid) -> u32 {
+        g.entries
+            .iter()
+            .map(|e| e.mask.iter().map(|w| w.count_ones()).sum::<u32>())
+            .sum()
+    }
+
+    #[test]
+    fn long_and_near_axis_segments_mark_exactly_their_cells() {
+        // 1 m cells over [0, 1000]²: segments of hundreds of cells (marked in pieces), within
+        // a few degrees of an axis (long runs per line) and exactly along one.
+        let mut rng = crate::rng::PatternRng::new(5);
+        for case in 0..24 {
+            let mut g = Grid::default();
+            assert_eq!(g.reset(DVec2::ZERO, DVec2::splat(1000.0), 1000), 1.0);
+            let p = DVec2::new(rng.unit() * 900.0 + 50.0, rng.unit() * 900.0 + 50.0);
+            let len = 150.0 + rng.unit() * 600.0;
+            let angle = match case % 3 {
+                0 => rng.unit() * core::f64::consts::TAU,
+                1 => f64::from(case % 4) * core::f64::consts::FRAC_PI_2 + rng.symmetric(0.05),
+                _ => f64::from(case % 4) * core::f64::consts::FRAC_PI_2,
+            };
+            let q = (p + crate::geom::unit_at(angle) * len).clamp(DVec2::ZERO, DVec2::splat(999.5));
+            let mut found = Vec::new();
+            g.mark_segment(p, q, 9, &mut found);
+            assert!(found.is_empty());
+            // Cells near the segment: marked if it really passes through, not marked unless
+            // within 1e-5 cells; and no marked cell anywhere else.
+            let (lo, hi) = (
+                p.min(q).floor().max(DVec2::ONE) - 1.0,
+                p.max(q).floor() + 3.0,
+            );
+            let d = (q - p).normalize();
+            let mut near_marked = 0;
+            for cx in lo.x as i32..=hi.x as i32 {
+                for cy in lo.y as i32..=hi.y as i32 {
+                    let c = DVec2::new(f64::from(cx), f64::from(cy)) - DVec2::ONE;
+                    if crate::geom::cross(d, c + 0.5 - p).abs() > 2.0 {
+                        continue;
+                    }
+                    let marked = g.occupants(cx, cy) == [9];
+                    let near = meets(p, q, c - 1e-5, c + 1.0 + 1e-5);
+                    let inside = meets(p, q, c + 1e-7, c + 1.0 - 1e-7);
+                    assert!(
+                        near || !marked,
+                        "{p} {q}: cell ({cx}, {cy}) marked, not touched"
+                    );
+                    assert!(marked || !inside, "{p} {q}: cell ({cx}, {cy}) missed");
+                    near_marked += u32::from(marked);
+                }
+            }
+            assert_eq!(
+                marked_cells(&g),
+                near_marked,
+                "{p} {q}: cells marked far away"
+            );
         }
     }
 
