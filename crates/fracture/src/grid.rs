@@ -133,7 +133,7 @@ struct Lines {
 /// A run of up to 16 cells from the start of its first sub-block is one table look-up and
 /// two writes: for rows (u is x) the line's byte in the words of its two sub-blocks, for
 /// columns (u is y) its bit in every byte of them.
-#[inline(never)]
+#[inline(always)]
 fn band_runs<const SWAP: bool, const RISING: bool>(
     acc: &mut [u8; ACC_BYTES],
     lines: &Lines,
@@ -395,7 +395,7 @@ impl Grid {
         // The first line (in the order of increasing u) is entered at ua, and each next one w
         // further on; a line's run is [ua − E, ua + span] before clamping to [c_lo, c_hi].
         // Parallel to u, or nearly, every line's run is the whole u range.
-        let (mut u, step, span) = if w.is_nan() || w > MAX_FIXED_SLOPE {
+        let (u, step, span) = if w.is_nan() || w > MAX_FIXED_SLOPE {
             (i64::from(c_lo) << 32, 0, i64::from(c_hi - c_lo) << 32)
         } else {
             let ua = if rising {
@@ -419,42 +419,55 @@ impl Grid {
         let acc: &mut [u8; ACC_BYTES] = (&mut acc_vec[..])
             .try_into()
             .expect("accumulator sized at reset");
-        let (mut r, last) = if rising { (r0, r1) } else { (r1, r0) };
-        // Band by band (16 lines).
-        loop {
-            let band = r >> BLOCK_SHIFT;
-            let (end, next) = if rising {
-                let end = (r | 15).min(last);
-                (end, end + 1)
-            } else {
-                let end = (r & !15).max(last);
-                (end, end - 1)
-            };
-            // Runs only move on along u: the band's sub-blocks are counted from the block
-            // of its first run.
-            let c0 = ((u >> 32) as i32).max(c_lo) & !15;
-            let (from, to) = (r & 15, end & 15);
-            u = if rising {
-                band_runs::<SWAP, true>(acc, &line, u, c0, from, to)
-            } else {
-                band_runs::<SWAP, false>(acc, &line, u, c0, from, to)
-            };
-            // Every block of the band from the first run's to the last's (runs end in
-            // order along u too).
-            let last_hi = (((u - step + span) >> 32) as i32).min(c_hi);
-            let blocks = ((last_hi - c0) >> BLOCK_SHIFT) + 1;
-            self.flush_band::<SWAP>(acc, band, c0 >> BLOCK_SHIFT, blocks, id, found);
-            if end == last {
-                break;
-            }
-            r = next;
+        if rising {
+            self.bands::<SWAP, true>(acc, &line, u, r0, r1, id, found);
+        } else {
+            self.bands::<SWAP, false>(acc, &line, u, r1, r0, id, found);
         }
         self.acc = acc_vec;
     }
 
+    /// The bands of lines `r` to `last` (upwards if `RISING`) of [`raster`](Self::raster),
+    /// the first line starting at `u`: each band's runs into the accumulator
+    /// ([`band_runs`]), then its blocks to the grid ([`flush_band`](Self::flush_band)).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn bands<const SWAP: bool, const RISING: bool>(
+        &mut self,
+        acc: &mut [u8; ACC_BYTES],
+        lines: &Lines,
+        mut u: i64,
+        mut r: i32,
+        last: i32,
+        id: u32,
+        found: &mut Vec<u32>,
+    ) {
+        loop {
+            let band = r >> BLOCK_SHIFT;
+            let end = if RISING {
+                (r | 15).min(last)
+            } else {
+                (r & !15).max(last)
+            };
+            // Runs only move on along u: the band's sub-blocks are counted from the block
+            // of its first run.
+            let c0 = ((u >> 32) as i32).max(lines.c_lo) & !15;
+            u = band_runs::<SWAP, RISING>(acc, lines, u, c0, r & 15, end & 15);
+            // Every block of the band from the first run's to the last's (runs end in
+            // order along u too).
+            let last_hi = (((u - lines.step + lines.span) >> 32) as i32).min(lines.c_hi);
+            let blocks = ((last_hi - c0) >> BLOCK_SHIFT) + 1;
+            self.flush_band::<SWAP>(acc, band, c0 >> BLOCK_SHIFT, blocks, id, found);
+            if end == last {
+                return;
+            }
+            r = if RISING { end + 1 } else { end - 1 };
+        }
+    }
+
     /// Hands the accumulator's `blocks` blocks (the first is block `b0` along u) of band
     /// `band` to their entries ([`add`](Self::add)), and clears them.
-    #[inline(never)]
+    #[inline(always)]
     fn flush_band<const SWAP: bool>(
         &mut self,
         acc: &mut [u8; ACC_BYTES],
