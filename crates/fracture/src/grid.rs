@@ -81,6 +81,21 @@ const RUN16: [u16; 128] = {
     t
 };
 
+/// `COLUMN16[i]`: the run `RUN16[i]` along a column instead, as the words of its two
+/// sub-blocks (bit `8·k` for every bit `k` of each byte).
+const COLUMN16: [[u64; 2]; 128] = {
+    let mut t = [[0u64; 2]; 128];
+    let mut i = 0;
+    while i < 128 {
+        t[i] = [
+            SPREAD[(RUN16[i] & 0xff) as usize],
+            SPREAD[(RUN16[i] >> 8) as usize],
+        ];
+        i += 1;
+    }
+    t
+};
+
 /// `SPREAD[b]`: bit `8·i` set for every bit `i` of `b` (a run along a row turned into the same
 /// run along a column).
 const SPREAD: [u64; 256] = {
@@ -118,23 +133,26 @@ fn acc_or(acc: &mut [u8; ACC_BYTES], i: usize, bits: u64) {
 
 /// The line parameters of [`Grid::raster`], in 32.32 fixed point: u advances by `step` from
 /// line to line and a line's run covers `span` after its start, clamped to cells
-/// `c_lo..=c_hi`.
+/// `c_lo..=c_hi`. Lines `free.0..=free.1` (counted from the first, in the order of increasing
+/// u) lie within those cells and need no clamping.
 struct Lines {
     step: i64,
     span: i64,
     c_lo: i32,
     c_hi: i32,
+    free: (i32, i32),
 }
 
 /// Writes the runs of lines `from` to `to` (0 to 15, within one band; upwards if `RISING`)
 /// into the accumulator, sub-blocks counted from cell `c0`; the first line starts at `u`.
-/// Returns where the next line starts.
+/// Returns where the next line starts. Without `CLAMP` the lines must lie within
+/// `c_lo..=c_hi`.
 ///
 /// A run of up to 16 cells from the start of its first sub-block is one table look-up and
 /// two writes: for rows (u is x) the line's byte in the words of its two sub-blocks, for
 /// columns (u is y) its bit in every byte of them.
 #[inline(always)]
-fn band_runs<const SWAP: bool, const RISING: bool>(
+fn band_runs<const SWAP: bool, const RISING: bool, const CLAMP: bool>(
     acc: &mut [u8; ACC_BYTES],
     lines: &Lines,
     mut u: i64,
@@ -147,26 +165,30 @@ fn band_runs<const SWAP: bool, const RISING: bool>(
         span,
         c_lo,
         c_hi,
+        ..
     } = *lines;
     let mut ly = from;
     loop {
-        let lo = ((u >> 32) as i32).max(c_lo);
-        let hi = (((u + span) >> 32) as i32).min(c_hi);
+        let (mut lo, mut hi) = ((u >> 32) as i32, ((u + span) >> 32) as i32);
         u += step;
-        if lo <= hi {
+        if CLAMP {
+            (lo, hi) = (lo.max(c_lo), hi.min(c_hi));
+        }
+        if !CLAMP || lo <= hi {
             let start = lo & !7;
             let rel = hi - start;
             if rel > 15 {
                 long_run::<SWAP>(acc, lo, hi, c0, ly);
             } else {
-                let m = RUN16[((16 * (lo & 7) + rel) & 127) as usize];
+                let i = ((16 * (lo & 7) + rel) & 127) as usize;
                 let off = 2 * (start - c0) as usize;
                 if SWAP {
                     let off = off + 8 * (ly as usize >> 3);
-                    let x = ly & 7;
-                    acc_or(acc, off, SPREAD[usize::from(m & 0xff)] << x);
-                    acc_or(acc, off + 16, SPREAD[usize::from(m >> 8)] << x);
+                    let [a, b] = COLUMN16[i];
+                    acc_or(acc, off, a << (ly & 7));
+                    acc_or(acc, off + 16, b << (ly & 7));
                 } else {
+                    let m = RUN16[i];
                     let off = off + ly as usize;
                     acc[off & (ACC_BYTES - 1)] = m as u8;
                     acc[(off + 16) & (ACC_BYTES - 1)] = (m >> 8) as u8;
@@ -409,11 +431,28 @@ impl Grid {
                 fixed((1.0 + 2.0 * E) * w + 2.0 * E),
             )
         };
+        // Lines k with c_lo ≤ floor(u_k) and floor(u_k + span) ≤ c_hi, u_k = u + k·step.
+        let count = r1 - r0;
+        let (lo_bound, hi_bound) = (i64::from(c_lo) << 32, (i64::from(c_hi) + 1) << 32);
+        let free = if step == 0 {
+            if u >= lo_bound && u + span < hi_bound {
+                (0, count)
+            } else {
+                (1, 0)
+            }
+        } else {
+            let first = (lo_bound - u + step - 1).div_euclid(step).max(0);
+            let last = (hi_bound - span - u - 1)
+                .div_euclid(step)
+                .min(i64::from(count));
+            (first.min(i64::from(count) + 1) as i32, last.max(-1) as i32)
+        };
         let line = Lines {
             step,
             span,
             c_lo,
             c_hi,
+            free,
         };
         let mut acc_vec = core::mem::take(&mut self.acc);
         let acc: &mut [u8; ACC_BYTES] = (&mut acc_vec[..])
@@ -442,6 +481,7 @@ impl Grid {
         id: u32,
         found: &mut Vec<u32>,
     ) {
+        let mut k = 0;
         loop {
             let band = r >> BLOCK_SHIFT;
             let end = if RISING {
@@ -452,7 +492,23 @@ impl Grid {
             // Runs only move on along u: the band's sub-blocks are counted from the block
             // of its first run.
             let c0 = ((u >> 32) as i32).max(lines.c_lo) & !15;
-            u = band_runs::<SWAP, RISING>(acc, lines, u, c0, r & 15, end & 15);
+            // The band's lines k..=k_end, those outside `free` clamped.
+            let (ly0, ly1) = (r & 15, end & 15);
+            let k_end = k + (ly1 - ly0).abs();
+            let (f0, f1) = (lines.free.0.max(k), lines.free.1.min(k_end));
+            let ly_at = |j: i32| if RISING { ly0 + (j - k) } else { ly0 - (j - k) };
+            if f0 > f1 {
+                u = band_runs::<SWAP, RISING, true>(acc, lines, u, c0, ly0, ly1);
+            } else {
+                if f0 > k {
+                    u = band_runs::<SWAP, RISING, true>(acc, lines, u, c0, ly0, ly_at(f0 - 1));
+                }
+                u = band_runs::<SWAP, RISING, false>(acc, lines, u, c0, ly_at(f0), ly_at(f1));
+                if f1 < k_end {
+                    u = band_runs::<SWAP, RISING, true>(acc, lines, u, c0, ly_at(f1 + 1), ly1);
+                }
+            }
+            k = k_end + 1;
             // Every block of the band from the first run's to the last's (runs end in
             // order along u too).
             let last_hi = (((u - lines.step + lines.span) >> 32) as i32).min(lines.c_hi);
