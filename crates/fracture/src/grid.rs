@@ -547,10 +547,10 @@ impl Grid {
                 acc_word(acc, i + 24),
             ];
             acc[i..i + 32].fill(0);
-            let m = if SWAP { a } else { [a[0], a[2], a[1], a[3]] };
-            if m == [0; 4] {
+            if a[0] | a[1] | a[2] | a[3] == 0 {
                 continue;
             }
+            let m = if SWAP { a } else { [a[0], a[2], a[1], a[3]] };
             let (bx, by) = if SWAP { (band, b0 + b) } else { (b0 + b, band) };
             let t = ((by >> TILE_SHIFT) * self.tiles_x + (bx >> TILE_SHIFT)) as usize;
             if t != tile {
@@ -561,21 +561,32 @@ impl Grid {
                 } as usize;
             }
             let slot = table * TILE_BLOCKS + (((by & 7) << TILE_SHIFT) | (bx & 7)) as usize;
-            self.add(slot, &m, id, found);
+            let head = self.tables[slot];
+            if head == 0 {
+                // The first edge in this block (most blocks of a fine grid).
+                self.entries.push(Entry {
+                    mask: m,
+                    id,
+                    next: 0,
+                });
+                self.tables[slot] = self.entries.len() as u32;
+            } else {
+                self.add(slot, head, m, id, found);
+            }
         }
     }
 
-    /// Adds the cells `bits` of the block at `slot` of the tables to edge `id`'s entry there
-    /// (creating it) and appends the other edges sharing any of those cells to `found`.
+    /// Adds the cells `bits` of the block at `slot` of the tables (whose chain starts at entry
+    /// `head`) to edge `id`'s entry there (creating it) and appends the other edges sharing
+    /// any of those cells to `found`.
     #[inline(always)]
-    fn add(&mut self, slot: usize, bits: &Mask, id: u32, found: &mut Vec<u32>) {
-        let head = self.tables[slot];
+    fn add(&mut self, slot: usize, head: u32, bits: Mask, id: u32, found: &mut Vec<u32>) {
         let mut i = head;
         let mut mine = false;
         while i != 0 {
             let e = &mut self.entries[i as usize - 1];
             if e.id == id {
-                for (m, b) in e.mask.iter_mut().zip(bits) {
+                for (m, b) in e.mask.iter_mut().zip(&bits) {
                     *m |= b;
                 }
                 mine = true;
@@ -591,7 +602,7 @@ impl Grid {
         }
         if !mine {
             self.entries.push(Entry {
-                mask: *bits,
+                mask: bits,
                 id,
                 next: head,
             });
