@@ -110,8 +110,11 @@ fn golden_digest_of_random_fork_choice_with_two_trees() {
 // on every platform. With the platform's maths (glibc here) a `sin`/`cos` in a pattern may
 // differ in its last bit, which changes the digest: the reason the bake and these tests use
 // `libm`. Last changed when growth moved to continuous time (every tip at the same speed, the
-// later arrival at a crossing stops), which changes which of two edges stops in some crossings.
-const GOLDEN_STOCHASTIC: u64 = 0xaaf5_9cb6_421f_463f;
+// later arrival at a crossing stops), which changes which of two edges stops in some crossings;
+// then, with the same counts and the same pattern to 1e-9 m, when the stretch marked ahead of a
+// tip became max(36 cells, 20 · a_c): a crossing is computed from the two marked parts, so its
+// last bits depend on where the stretches begin.
+const GOLDEN_STOCHASTIC: u64 = 0xc609_efb4_2501_1e41;
 const GOLDEN_STOCHASTIC_COUNTS: (usize, usize) = (438, 67);
-const GOLDEN_RANDOM: u64 = 0x1c30_069d_8e35_3b38;
+const GOLDEN_RANDOM: u64 = 0xbdae_e220_ca39_5a27;
 const GOLDEN_RANDOM_COUNTS: (usize, usize) = (160, 81);
