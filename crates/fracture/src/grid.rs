@@ -26,10 +26,22 @@
 //! Marking a segment sets every cell it passes through or within a millionth of a
 //! cell of (so that floating-point ties at cell sides and corners never lose a cell), and
 //! reports the other edges it finds in those cells. Two segments that cross therefore always
-//! share a marked cell, whichever is marked first. The cells are found row by row across the
-//! segment's minor axis: within a row the cells form one run along the major axis, which is a
-//! contiguous range of mask bits per block, so a long segment costs a few operations per row
-//! and per block rather than per cell.
+//! share a marked cell, whichever is marked first.
+//!
+//! The cells are found *line by line* across the segment's minor axis (rows when it runs
+//! nearer x, columns when nearer y): within a line they form one run along the major axis,
+//! from floor(u − E) to floor(u + span + E) with u stepped in 32.32 fixed point. The lines of
+//! one band of 16 (a row of blocks) write their runs into a small accumulator of mask words,
+//! one per 8-cell sub-block along the segment and half band: a run of up to 16 cells is one
+//! table look-up and two writes (a byte per sub-block for rows, a bit per byte for columns),
+//! longer runs (within a few degrees of an axis) a write per sub-block. Then each block the
+//! band crossed becomes one entry update: a block's first edge is appended at once, later ones
+//! walk the block's chain, which is where the other edges in the same cells are found. Lines
+//! that stay inside the segment's cell range along u skip the clamping to it; segments longer
+//! than 240 cells along their major axis are marked in pieces that share their ends, so a
+//! band's runs always fit the accumulator. So a segment costs about 30 instructions a line
+//! and 70 a block it crosses (at 2048², about 74,000 lines and 19,600 blocks per bench
+//! pattern).
 
 use alloc::vec::Vec;
 
