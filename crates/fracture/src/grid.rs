@@ -360,7 +360,7 @@ impl Grid {
         let major = d.x.abs().max(d.y.abs());
         // Long segments in pieces that share their ends (NaN makes one piece).
         let pieces = if major > PIECE_CELLS {
-            (major / PIECE_CELLS).ceil().min(f64::from(1u32 << 20)) as u32
+            math::ceil(major / PIECE_CELLS).min(f64::from(1u32 << 20)) as u32
         } else {
             1
         };
