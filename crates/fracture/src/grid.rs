@@ -494,6 +494,8 @@ impl Grid {
         found: &mut Vec<u32>,
     ) {
         let mut k = 0;
+        // The tile the last block was in, and its table (consecutive bands share tiles).
+        let mut tile = (usize::MAX, 0);
         loop {
             let band = r >> BLOCK_SHIFT;
             let end = if RISING {
@@ -525,7 +527,7 @@ impl Grid {
             // order along u too).
             let last_hi = (((u - lines.step + lines.span) >> 32) as i32).min(lines.c_hi);
             let blocks = ((last_hi - c0) >> BLOCK_SHIFT) + 1;
-            self.flush_band::<SWAP>(acc, band, c0 >> BLOCK_SHIFT, blocks, id, found);
+            self.flush_band::<SWAP>(acc, band, c0 >> BLOCK_SHIFT, blocks, &mut tile, id, found);
             if end == last {
                 return;
             }
@@ -534,7 +536,8 @@ impl Grid {
     }
 
     /// Hands the accumulator's `blocks` blocks (the first is block `b0` along u) of band
-    /// `band` to their entries ([`add`](Self::add)), and clears them.
+    /// `band` to their entries ([`add`](Self::add)), and clears them; `tiles` is the last tile
+    /// looked up and its table.
     #[inline(always)]
     fn flush_band<const SWAP: bool>(
         &mut self,
@@ -542,12 +545,11 @@ impl Grid {
         band: i32,
         b0: i32,
         blocks: i32,
+        tiles: &mut (usize, usize),
         id: u32,
         found: &mut Vec<u32>,
     ) {
-        // The table of the tile the last block was in.
-        let mut tile = usize::MAX;
-        let mut table = 0;
+        let (mut tile, mut table) = *tiles;
         for b in 0..blocks {
             let i = (32 * b as usize) & (ACC_BYTES - 32);
             // Accumulator words are (sub-block along u, half band); mask words are
@@ -586,6 +588,7 @@ impl Grid {
                 self.add(slot, head, m, id, found);
             }
         }
+        *tiles = (tile, table);
     }
 
     /// Adds the cells `bits` of the block at `slot` of the tables (whose chain starts at entry
