@@ -538,6 +538,7 @@ impl Grid {
     /// Hands the accumulator's `blocks` blocks (the first is block `b0` along u) of band
     /// `band` to their entries ([`add`](Self::add)), and clears them; `tiles` is the last tile
     /// looked up and its table.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn flush_band<const SWAP: bool>(
         &mut self,
