@@ -223,7 +223,7 @@ fn long_run<const SWAP: bool>(acc: &mut [u8; ACC_BYTES], lo: i32, hi: i32, c0: i
     let mut start = lo & !7;
     while start <= hi {
         let (l, h) = ((lo - start).max(0), (hi - start).min(7));
-        let bits = ((2u32 << h) - (1u32 << l)) as u8;
+        let bits = RUN16[(16 * l + h) as usize] as u8;
         let off = 2 * (start - c0) as usize;
         if SWAP {
             acc_or(
@@ -318,7 +318,7 @@ impl Grid {
         self.tables.clear();
         self.entries.clear();
         self.tiles_x = tiles_x;
-        self.acc.clear();
+        // Zero already (every band clears what it wrote): sized once.
         self.acc.resize(ACC_BYTES, 0);
         self.frame = Some(Frame {
             origin: lo - DVec2::splat(cell),
@@ -445,14 +445,11 @@ impl Grid {
         };
         // Lines k with c_lo ≤ floor(u_k) and floor(u_k + span) ≤ c_hi, u_k = u + k·step.
         let count = r1 - r0;
-        let (lo_bound, hi_bound) = (i64::from(c_lo) << 32, (i64::from(c_hi) + 1) << 32);
         let free = if step == 0 {
-            if u >= lo_bound && u + span < hi_bound {
-                (0, count)
-            } else {
-                (1, 0)
-            }
+            // Parallel: every line's run is exactly c_lo..=c_hi.
+            (0, count)
         } else {
+            let (lo_bound, hi_bound) = (i64::from(c_lo) << 32, (i64::from(c_hi) + 1) << 32);
             let first = (lo_bound - u + step - 1).div_euclid(step).max(0);
             let last = (hi_bound - span - u - 1)
                 .div_euclid(step)
@@ -576,33 +573,46 @@ impl Grid {
                 } as usize;
             }
             let slot = table * TILE_BLOCKS + (((by & 7) << TILE_SHIFT) | (bx & 7)) as usize;
-            let head = self.tables[slot];
-            if head == 0 {
-                // The first edge in this block (most blocks of a fine grid).
-                self.entries.push(Entry {
-                    mask: m,
-                    id,
-                    next: 0,
-                });
-                self.tables[slot] = self.entries.len() as u32;
-            } else {
-                self.add(slot, head, m, id, found);
-            }
+            self.add(slot, m, id, found);
         }
         *tiles = (tile, table);
     }
 
-    /// Adds the cells `bits` of the block at `slot` of the tables (whose chain starts at entry
-    /// `head`) to edge `id`'s entry there (creating it) and appends the other edges sharing
-    /// any of those cells to `found`.
+    /// Adds the cells `bits` of the block at `slot` of the tables to edge `id`'s entry there
+    /// (creating it) and appends the other edges sharing any of those cells to `found`.
     #[inline(always)]
-    fn add(&mut self, slot: usize, head: u32, bits: Mask, id: u32, found: &mut Vec<u32>) {
+    fn add(&mut self, slot: usize, bits: Mask, id: u32, found: &mut Vec<u32>) {
+        let head = self.tables[slot];
+        // An empty block (most blocks of a fine grid) has no chain to walk.
+        if head == 0 {
+            self.push_entry(slot, bits, id, 0);
+        } else if !self.walk(head, &bits, id, found) {
+            self.push_entry(slot, bits, id, head);
+        }
+    }
+
+    /// Puts a new entry for edge `id` with cells `bits` at the head of the chain at `slot`
+    /// (which starts at `head`).
+    #[inline(always)]
+    fn push_entry(&mut self, slot: usize, bits: Mask, id: u32, head: u32) {
+        self.entries.push(Entry {
+            mask: bits,
+            id,
+            next: head,
+        });
+        self.tables[slot] = self.entries.len() as u32;
+    }
+
+    /// Walks the chain from entry `head`: ORs `bits` into edge `id`'s entry and appends the
+    /// other edges sharing any of those cells to `found`. Returns whether `id` had an entry.
+    #[inline(always)]
+    fn walk(&mut self, head: u32, bits: &Mask, id: u32, found: &mut Vec<u32>) -> bool {
         let mut i = head;
         let mut mine = false;
         while i != 0 {
             let e = &mut self.entries[i as usize - 1];
             if e.id == id {
-                for (m, b) in e.mask.iter_mut().zip(&bits) {
+                for (m, b) in e.mask.iter_mut().zip(bits) {
                     *m |= b;
                 }
                 mine = true;
@@ -616,14 +626,7 @@ impl Grid {
             }
             i = e.next;
         }
-        if !mine {
-            self.entries.push(Entry {
-                mask: bits,
-                id,
-                next: head,
-            });
-            self.tables[slot] = self.entries.len() as u32;
-        }
+        mine
     }
 
     #[cold]
