@@ -4,7 +4,9 @@
 
 use blast_core::body::Pose;
 use blast_core::curves::{Burst, Charge};
-use blast_core::loading::{BlastLoader, BodyLoad, BodyShape, FrontModel, LoadingParams};
+use blast_core::loading::{
+    BlastLoader, BodyHandle, BodyLoad, BodyShape, FrontModel, LoadingParams,
+};
 use blast_core::mesh::{MassProperties, Mesh};
 use blast_core::panel::{PanelGranularity, area_sums};
 use glam::{DQuat, DVec3};
@@ -20,14 +22,17 @@ fn shape(mesh: &Mesh, granularity: PanelGranularity) -> BodyShape {
     BodyShape::from_mesh(mesh, com, granularity).unwrap()
 }
 
-/// Steps a loader with fixed poses until every body has finished; returns the summed loads.
-fn run(loader: &mut BlastLoader, poses: &[Pose], dt: f64) -> Vec<BodyLoad> {
-    let mut total = vec![BodyLoad::default(); poses.len()];
+/// Steps a loader with fixed poses until every body has finished; returns the summed loads, in
+/// the order of `bodies`.
+fn run(loader: &mut BlastLoader, bodies: &[(BodyHandle, Pose)], dt: f64) -> Vec<BodyLoad> {
+    let mut total = vec![BodyLoad::default(); bodies.len()];
+    let at = |h: BodyHandle| bodies.iter().position(|&(b, _)| b == h).unwrap();
     let mut out = Vec::new();
     let mut steps = 0;
     while !loader.all_finished() {
-        loader.step(dt, poses, &mut out).unwrap();
-        for (t, l) in total.iter_mut().zip(&out) {
+        loader.step(dt, |h| bodies[at(h)].1, &mut out).unwrap();
+        for (h, l) in &out {
+            let t = &mut total[at(*h)];
             t.impulse += l.impulse;
             t.angular_impulse += l.angular_impulse;
         }
@@ -66,7 +71,7 @@ fn delivered_impulse_is_exact_for_any_dt() {
                     &pose,
                 )
                 .unwrap();
-            let total = run(&mut loader, &[pose], dt)[id];
+            let total = run(&mut loader, &[(id, pose)], dt)[0];
             let panels = loader.panels(id).unwrap().to_vec();
             let mut expected = DVec3::ZERO;
             let mut struck = 0;
@@ -113,7 +118,7 @@ fn symmetric_plate_head_on_has_no_torque() {
         let mesh = Mesh::pane(0.8, 0.6, 0.01).unwrap();
         let pose = Pose::new(DVec3::new(0.0, 1.0, 4.0), DQuat::IDENTITY);
         let id = loader.add_body(shape(&mesh, g), &pose).unwrap();
-        let total = run(&mut loader, &[pose], 1e-5)[id];
+        let total = run(&mut loader, &[(id, pose)], 1e-5)[0];
         let j = total.impulse.length();
         assert!(total.impulse.z > 0.0);
         assert!(total.impulse.x.abs() < 1e-12 * j && total.impulse.y.abs() < 1e-12 * j);
@@ -144,7 +149,7 @@ fn granularities_give_the_same_head_on_impulse() {
         let sums = area_sums(&s.panels);
         let mut loader = BlastLoader::new(charge, LoadingParams::DEFAULT).unwrap();
         let id = loader.add_body(s, &pose).unwrap();
-        let j = run(&mut loader, &[pose], 2e-5)[id].impulse;
+        let j = run(&mut loader, &[(id, pose)], 2e-5)[0].impulse;
         results.push((sums, j));
     }
     let ((a0, v0), j0) = results[0];
@@ -172,7 +177,9 @@ fn front_radius_matches_arrival_time() {
     let mut worst: f64 = 0.0;
     for radius in [1.5, 3.0, 6.0, 12.0, 25.0, 50.0] {
         let ta = charge.parameters_at(radius).unwrap().arrival_time;
-        loader.step(ta - loader.time(), &[], &mut out).unwrap();
+        loader
+            .step(ta - loader.time(), |_| Pose::IDENTITY, &mut out)
+            .unwrap();
         let (r, t) = loader.front();
         assert!((t - ta).abs() < 1e-12);
         let err = rel(r, radius);
@@ -189,9 +196,11 @@ fn front_radius_matches_arrival_time() {
     for radius in [3.0, 12.0, 50.0] {
         let ta = charge.parameters_at(radius).unwrap().arrival_time;
         while loader.time() + 2e-5 < ta {
-            loader.step(2e-5, &[], &mut out).unwrap();
+            loader.step(2e-5, |_| Pose::IDENTITY, &mut out).unwrap();
         }
-        loader.step(ta - loader.time(), &[], &mut out).unwrap();
+        loader
+            .step(ta - loader.time(), |_| Pose::IDENTITY, &mut out)
+            .unwrap();
         let err = rel(loader.front().0, radius);
         worst = worst.max(err);
         assert!(
@@ -214,7 +223,7 @@ fn front_radius_matches_arrival_time() {
     let id = loader
         .add_body(shape(&mesh, PanelGranularity::MERGE_COPLANAR), &pose)
         .unwrap();
-    run(&mut loader, &[pose], 3.3e-5);
+    run(&mut loader, &[(id, pose)], 3.3e-5);
     let panels = loader.panels(id).unwrap();
     let k = panels.iter().position(|p| p.normal.z < -0.5).unwrap();
     let strike = loader.panel_record(id, k).unwrap().strike.unwrap();
@@ -235,15 +244,15 @@ fn occluded_panel_receives_less() {
         let mut loader = BlastLoader::new(charge, params).unwrap();
         let mut poses = Vec::new();
         if with_blocker {
-            loader
+            let blocker = loader
                 .add_body(shape(&brick, PanelGranularity::MERGE_COPLANAR), &front)
                 .unwrap();
-            poses.push(front);
+            poses.push((blocker, front));
         }
         let id = loader
             .add_body(shape(&brick, PanelGranularity::MERGE_COPLANAR), &behind)
             .unwrap();
-        poses.push(behind);
+        poses.push((id, behind));
         let total = run(&mut loader, &poses, 1e-5);
         let k = loader
             .panels(id)
@@ -253,7 +262,7 @@ fn occluded_panel_receives_less() {
             .unwrap();
         let rec = loader.panel_record(id, k).unwrap();
         (
-            total[id].impulse.z,
+            total[poses.len() - 1].impulse.z,
             rec.received,
             rec.strike.unwrap().shadowed,
         )
@@ -281,7 +290,7 @@ fn moving_body_is_struck_at_its_current_distance() {
         .unwrap();
     // The engine moves it to 4 m before the front gets to 3 m.
     let moved = Pose::new(DVec3::new(0.0, 0.0, 4.0), DQuat::IDENTITY);
-    run(&mut loader, &[moved], 1e-5);
+    run(&mut loader, &[(id, moved)], 1e-5);
     let k = loader
         .panels(id)
         .unwrap()

@@ -1,5 +1,4 @@
-//! Prepares the evaluation tables of the Kingery–Bulmash curves (see `src/curves.rs`,
-//! "Evaluation").
+//! Prepares the evaluation tables of the Kingery–Bulmash curves (see `src/curves/eval.rs`).
 //!
 //! Every fit Y(Z) = 10^(Σ C_i·(K0 + K1·log10 Z)^i) is tabulated, exactly as the fit, as one
 //! polynomial in Z per *cell*: the cells are the Z intervals on which the leading bits of the
@@ -22,7 +21,7 @@ use std::{env, fs, path::Path};
 mod dd;
 use dd::Dd;
 
-/// The coefficient tables' segment type (the same fields as in `src/curves.rs`).
+/// The coefficient tables' segment type (the same fields as in `src/curves/eval.rs`).
 struct Segment {
     z_min: f64,
     z_max: f64,

@@ -2,10 +2,12 @@
 //!
 //! `cargo bench -p blast-core --bench loading`
 //!
-//! 64 panes of 0.4 m × 0.4 m with 512 panels on each large face (about 34 000 front panels) on a sphere of 5 m round a 1 kg charge, all
-//! struck, then stepped with `dt = 1 ns` so that every panel stays active through the measurement
+//! 64 panes of 0.4 m × 0.4 m with 512 panels on each large face (32 768 front panels) on a sphere
+//! of 5 m round a 1 kg charge, all struck, then stepped with `dt = 1 ns` so that every panel stays active through the measurement
 //! (the pulses last about 2 ms). One step integrates every active panel's pulse exactly and sums
-//! impulses and angular impulses per body; that is one panel-step per panel.
+//! impulses and angular impulses per body; that is one panel-step per panel. The poses come from
+//! a closure over a slice indexed by [`BodyHandle::index`], as an engine's dense body table
+//! would give them.
 //! Prints the median figure the README quotes, besides criterion's own report.
 
 use std::hint::black_box;
@@ -13,7 +15,7 @@ use std::time::Instant;
 
 use blast_core::body::Pose;
 use blast_core::curves::{Burst, Charge};
-use blast_core::loading::{BlastLoader, BodyLoad, BodyShape, LoadingParams};
+use blast_core::loading::{BlastLoader, BodyHandle, BodyLoad, BodyShape, LoadingParams};
 use blast_core::mesh::{MassProperties, Mesh};
 use blast_core::panel::PanelGranularity;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -30,7 +32,7 @@ fn bodies() -> usize {
 }
 
 /// This thread's CPU time (user + system), s, from `/proc/thread-self/stat` (Linux; 10 ms ticks),
-/// so that the figure means something on a busy machine too.
+/// so that the figure means something when other processes share the cores.
 fn thread_cpu_seconds() -> Option<f64> {
     let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
     let rest = &stat[stat.rfind(')')? + 2..];
@@ -39,6 +41,11 @@ fn thread_cpu_seconds() -> Option<f64> {
     let utime: f64 = fields.get(11)?.parse().ok()?;
     let stime: f64 = fields.get(12)?.parse().ok()?;
     Some((utime + stime) / 100.0)
+}
+
+/// The pose of `body` in a table indexed by slot.
+fn pose_of(poses: &[Pose]) -> impl FnMut(BodyHandle) -> Pose + '_ {
+    |body| poses[body.index() as usize]
 }
 
 fn setup() -> (BlastLoader, Vec<Pose>, usize) {
@@ -63,17 +70,18 @@ fn setup() -> (BlastLoader, Vec<Pose>, usize) {
         let dir = DVec3::new(r * phi.cos(), y, r * phi.sin());
         let rotation = DQuat::from_rotation_arc(DVec3::Z, dir);
         let pose = Pose::new(5.0 * dir, rotation);
-        loader.add_body(shape.clone(), &pose).expect("body");
+        let body = loader.add_body(shape.clone(), &pose).expect("body");
+        assert_eq!(body.index() as usize, poses.len());
         poses.push(pose);
     }
     let mut out = Vec::new();
     // Step until the first panels are struck, then 0.2 ms more (the panes' panels all lie within
     // 10 mm of 5 m, so all are struck by then; the pulses last about 2 ms).
     while loader.active_panels() == 0 {
-        loader.step(1e-6, &poses, &mut out).expect("step");
+        loader.step(1e-6, pose_of(&poses), &mut out).expect("step");
     }
     for _ in 0..200 {
-        loader.step(1e-6, &poses, &mut out).expect("step");
+        loader.step(1e-6, pose_of(&poses), &mut out).expect("step");
     }
     let active = loader.active_panels();
     assert!(active >= n * 512, "only {active} active panels");
@@ -82,7 +90,7 @@ fn setup() -> (BlastLoader, Vec<Pose>, usize) {
 
 fn bench(c: &mut Criterion) {
     let (mut loader, poses, active) = setup();
-    let mut out: Vec<BodyLoad> = Vec::with_capacity(BODIES);
+    let mut out: Vec<(BodyHandle, BodyLoad)> = Vec::with_capacity(BODIES);
 
     // Own median over 21 runs of about 0.3 s each, by wall clock and by this thread's CPU time,
     // printed as the README figure.
@@ -93,7 +101,7 @@ fn bench(c: &mut Criterion) {
         let cpu0 = thread_cpu_seconds();
         let start = Instant::now();
         for _ in 0..steps {
-            loader.step(1e-9, &poses, &mut out).expect("step");
+            loader.step(1e-9, pose_of(&poses), &mut out).expect("step");
         }
         let secs = start.elapsed().as_secs_f64();
         let work = (steps * active) as f64;
@@ -119,7 +127,7 @@ fn bench(c: &mut Criterion) {
     group.bench_function("step_all_panels_active", |b| {
         b.iter(|| {
             loader
-                .step(black_box(1e-9), &poses, &mut out)
+                .step(black_box(1e-9), pose_of(&poses), &mut out)
                 .expect("step");
             black_box(&out);
         })

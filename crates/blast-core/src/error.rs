@@ -2,6 +2,8 @@
 
 use core::fmt;
 
+use crate::loading::BodyHandle;
+
 /// What went wrong in a `blast-core` call.
 ///
 /// Every variant names the offending parameter, its value and what would have been accepted, so
@@ -33,6 +35,25 @@ pub enum BlastError {
         index: usize,
         /// How many there are.
         len: usize,
+    },
+    /// A [`BodyHandle`] names no live body of the loader it was passed to: its body was
+    /// removed, or the loader never issued it.
+    UnknownHandle {
+        /// The parameter's name (for example `"body"`).
+        parameter: &'static str,
+        /// The handle that was passed.
+        handle: BodyHandle,
+        /// True when the handle was issued and its body has been removed since.
+        removed: bool,
+        /// How many bodies are live.
+        live: usize,
+    },
+    /// The pose given for a body is not finite.
+    InvalidPose {
+        /// The body whose pose it is.
+        body: BodyHandle,
+        /// The first non-finite coordinate (position, then rotation).
+        value: f64,
     },
 }
 
@@ -70,6 +91,27 @@ impl fmt::Display for BlastError {
             Self::UnknownIndex { what, index, len } => {
                 write!(f, "unknown {what} {index} (there are {len})")
             }
+            Self::UnknownHandle {
+                parameter,
+                handle,
+                removed,
+                live,
+            } => {
+                let why = if *removed {
+                    "its body was removed"
+                } else {
+                    "this loader never issued it"
+                };
+                write!(
+                    f,
+                    "unknown {parameter} handle {handle}: {why} (expected the handle of one of \
+                     the {live} live bodies, as returned by add_body)"
+                )
+            }
+            Self::InvalidPose { body, value } => write!(
+                f,
+                "invalid pose of body {body}: {value} (expected a finite position and rotation)"
+            ),
         }
     }
 }

@@ -32,7 +32,7 @@
 //! ## Conventions
 //!
 //! - **Units**: SI everywhere — metres, kilograms, seconds, pascals, newtons, radians; the
-//!   TNT-equivalent mass W in kg. The `bake` CLI prints kPa and ms, and says so in its headers.
+//!   TNT-equivalent mass W in kg.
 //! - **Scaled distance**: Z = R / W^(1/3) in m/kg^(1/3); scaled times and impulses are divided
 //!   by W^(1/3) (s/kg^(1/3), Pa·s/kg^(1/3)).
 //! - **Angle of incidence** α: between the direction the front travels and the surface normal;
@@ -45,22 +45,24 @@
 //!
 //! - `std` (default): the platform's float maths.
 //! - `libm`: the pure-Rust `libm` for float maths — needed without `std`, and it gives the same
-//!   bits on every platform (it takes precedence over `std` when both are on; the `bake` tool
-//!   turns it on so its files are byte-identical everywhere).
+//!   bits on every platform (it takes precedence over `std` when both are on).
 //!
-//! Without `std` the crate is `no_std` + `alloc` (CI builds it for `thumbv7em-none-eabihf`).
-//! One of the two features is required.
+//! Without `std` the crate is `no_std` + `alloc` (it builds for `thumbv7em-none-eabihf`). One
+//! of the two features is required.
 //!
-//! ## Example
+//! The crate re-exports [`glam`], whose `DVec3` and `DQuat` are in its API, so that an engine
+//! can use the same version.
+//!
+//! ## Example: the built-in world
 //!
 //! ```
 //! use blast_core::body::Pose;
 //! use blast_core::curves::{self, Burst, Charge};
+//! use blast_core::glam::{DQuat, DVec3};
 //! use blast_core::mesh::Mesh;
 //! use blast_core::panel::PanelGranularity;
 //! use blast_core::reflection::reflection_coefficient;
 //! use blast_core::sim::{SimParams, World};
-//! use glam::{DQuat, DVec3};
 //!
 //! // The curves at Z = 2 m/kg^(1/3), free air.
 //! let p = curves::scaled(2.0, Burst::FreeAir)?;
@@ -88,6 +90,46 @@
 //! assert!(v.z < -1.0, "pushed away from the charge: {v}");
 //! # Ok::<(), blast_core::BlastError>(())
 //! ```
+//!
+//! ## Example: an engine that owns its bodies
+//!
+//! [`loading::BlastLoader`] names bodies by [`loading::BodyHandle`], a generational index:
+//! bodies can be added and removed at any time, and a removed body's handle is an error, never
+//! another body. Each step asks the engine for poses by handle and returns impulses by handle.
+//!
+//! ```
+//! use std::collections::HashMap;
+//!
+//! use blast_core::body::Pose;
+//! use blast_core::curves::{Burst, Charge};
+//! use blast_core::glam::{DQuat, DVec3};
+//! use blast_core::loading::{BlastLoader, BodyHandle, BodyShape, LoadingParams};
+//! use blast_core::mesh::{MassProperties, Mesh};
+//! use blast_core::panel::PanelGranularity;
+//!
+//! let mut loader = BlastLoader::new(Charge::new(DVec3::ZERO, 1.0, Burst::FreeAir)?, LoadingParams::DEFAULT)?;
+//! let mesh = Mesh::cuboid(DVec3::splat(0.2))?;
+//! let com = MassProperties::from_mesh(&mesh, 2000.0)?.center_of_mass;
+//! // The engine's own body table (here a map from handle to pose and velocity).
+//! let mut engine: HashMap<BodyHandle, (Pose, DVec3)> = HashMap::new();
+//! for x in [-1.0, 0.0, 1.0] {
+//!     let pose = Pose::new(DVec3::new(x, 0.0, 3.0), DQuat::IDENTITY);
+//!     let shape = BodyShape::from_mesh(&mesh, com, PanelGranularity::MERGE_COPLANAR)?;
+//!     engine.insert(loader.add_body(shape, &pose)?, (pose, DVec3::ZERO));
+//! }
+//! let mut loads = Vec::new();
+//! while !loader.all_finished() {
+//!     loader.step(1e-5, |body| engine[&body].0, &mut loads)?;
+//!     for (body, load) in &loads {
+//!         engine.get_mut(body).unwrap().1 += load.impulse / 16.0; // 16 kg: Δv = J / m
+//!     }
+//! }
+//! let first = loader.bodies().next().unwrap();
+//! loader.remove_body(first)?;
+//! assert!(loader.status(first).is_err(), "stale handle");
+//! assert!(engine.values().all(|(_, v)| v.z > 0.0));
+//! # Ok::<(), blast_core::BlastError>(())
+//! ```
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(rustdoc::broken_intra_doc_links)]
 
@@ -111,3 +153,4 @@ pub mod reflection;
 pub mod sim;
 
 pub use error::BlastError;
+pub use glam;

@@ -160,7 +160,7 @@ pub use imp::*;
 //
 // The blast curves' out-of-range rules, their inverse and the fast shock-velocity path need
 // powers and logarithms of ten (inside the fits' ranges the curves need neither: see
-// `curves.rs`, "Evaluation"). These are written here with `+ − ×` and bit operations only (no
+// `curves/eval.rs`). These are written here with `+ − ×` and bit operations only (no
 // fused multiply-add, no platform library), so that they give the same bits on every platform
 // and with either feature. Both are table-driven in the manner of fdlibm and musl: a table of
 // 2^(j/256) or of log10(c_i), and a short Taylor polynomial on a tiny reduced argument. The

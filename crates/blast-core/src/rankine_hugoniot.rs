@@ -7,14 +7,17 @@
 //! pressure) and use the sea-level ambient state [`AMBIENT_PRESSURE`], [`SOUND_SPEED`] and
 //! [`AMBIENT_DENSITY`].
 //!
-//! | quantity | formula (γ = 1.4, p = P_s / P0) | reference (`formulas.csv`) |
-//! |---|---|---|
-//! | shock Mach number | M = √(1 + (γ+1)/(2γ)·p) = √(1 + 6p/7) | F5 |
-//! | shock velocity | U = c0·M | F5 |
-//! | particle velocity | u = c0·p / (γ·M) | F6 |
-//! | dynamic pressure | q = P_s² / ((γ−1)·P_s + 2γ·P0) = 5P_s² / (2(P_s + 7P0)) | F7 |
-//! | density ratio | ρ1/ρ0 = (2γ + (γ+1)p) / (2γ + (γ−1)p) = (7 + 6p)/(7 + p) | F9 |
-//! | normal reflection | C_r = 2 + (γ+1)p / ((γ−1)p + 2γ) = 2(7 + 4p)/(7 + p) | F8 |
+//! | quantity | formula (γ = 1.4, p = P_s / P0) |
+//! |---|---|
+//! | shock Mach number | M = √(1 + (γ+1)/(2γ)·p) = √(1 + 6p/7) |
+//! | shock velocity | U = c0·M |
+//! | particle velocity | u = c0·p / (γ·M) |
+//! | dynamic pressure | q = P_s² / ((γ−1)·P_s + 2γ·P0) = 5P_s² / (2(P_s + 7P0)) |
+//! | density ratio | ρ1/ρ0 = (2γ + (γ+1)p) / (2γ + (γ−1)p) = (7 + 6p)/(7 + p) |
+//! | normal reflection | C_r = 2 + (γ+1)p / ((γ−1)p + 2γ) = 2(7 + 4p)/(7 + p) |
+//!
+//! These are the ideal-gas shock relations as UFC 3-340-02 and Kinney & Graham (*Explosive
+//! Shocks in Air*, 1985) give them.
 //!
 //! Checks that make these trustworthy (and that the tests assert): at P_s = 1 atm the dynamic
 //! pressure is 4.59 psi and the normally reflected overpressure 40.4 psi; q = ½ρ1u² holds to the
@@ -39,8 +42,10 @@ pub const AMBIENT_DENSITY: f64 = 1.225;
 
 /// `ps / P0`, with negative and NaN overpressures read as 0 and +∞ kept finite.
 #[inline]
-// Not `clamp`: it would pass NaN through, and NaN must read as 0 here.
-#[allow(clippy::manual_clamp)]
+#[expect(
+    clippy::manual_clamp,
+    reason = "`clamp` would pass NaN through, and NaN must read as 0 here"
+)]
 fn ratio(ps: f64) -> f64 {
     // `f64::max` returns the other operand when one is NaN.
     ps.max(0.0).min(f64::MAX) / AMBIENT_PRESSURE
@@ -61,7 +66,10 @@ pub fn shock_velocity(ps: f64) -> f64 {
 /// Side-on overpressure (Pa) of a front moving at `shock_velocity` (m/s); the inverse of
 /// [`shock_velocity`]. Velocities at or below the speed of sound give 0.
 #[inline]
-#[allow(clippy::manual_clamp)] // NaN must read as the speed of sound, which `clamp` would not do.
+#[expect(
+    clippy::manual_clamp,
+    reason = "NaN must read as the speed of sound, which `clamp` would not do"
+)]
 pub fn overpressure_from_shock_velocity(shock_velocity: f64) -> f64 {
     let m = shock_velocity.max(SOUND_SPEED).min(1e150) / SOUND_SPEED;
     AMBIENT_PRESSURE * 2.0 * GAMMA / (GAMMA + 1.0) * (m * m - 1.0)
@@ -117,7 +125,7 @@ mod tests {
 
     #[test]
     fn one_atmosphere_gives_the_textbook_values() {
-        // formulas.csv F7 and F8: P_s = 1 atm -> q = 4.59 psi, P_r = 40.42 psi.
+        // Published values (Kinney & Graham 1985): P_s = 1 atm -> q = 4.59 psi, P_r = 40.42 psi.
         let ps = AMBIENT_PRESSURE;
         assert!(
             (dynamic_pressure(ps) / PSI - 4.59).abs() < 0.01,

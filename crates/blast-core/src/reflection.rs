@@ -11,7 +11,7 @@
 //! # The model
 //!
 //! **Regular reflection** (α below the transition angle α_t): two-shock theory for an ideal gas
-//! with γ = 1.4 (the standard oblique-shock relations; `formulas.csv` F11). In the frame that moves
+//! with γ = 1.4 (the standard oblique-shock relations). In the frame that moves
 //! with the point where the incident front meets the wall, air arrives along the wall at Mach
 //! M1 = M_s / sin α and crosses the incident shock (wave angle α), which turns it towards the wall
 //! by θ1 (the θ–β–M relation); the reflected shock must turn the flow, now at Mach M2, back by
@@ -57,15 +57,14 @@
 //!
 //! Sources: the oblique-shock relations (NACA Report 1135, *Equations, Tables and Charts for
 //! Compressible Flow*, 1953), von Neumann's two-shock theory and detachment criterion (as in Ben-Dor,
-//! *Shock Wave Reflection Phenomena*, 2007), and the reference notes' critical angles
-//! (`shared/reference/blast/formulas.csv` F11). CONWEP's cos²-blend (F10) has no Mach-stem effect
+//! *Shock Wave Reflection Phenomena*, 2007), whose critical angles the tests check (39.97° for
+//! a strong shock, 65.6° at 1 psi). CONWEP's cos²-blend has no Mach-stem effect
 //! and is used in the tests only as a comparison in the regular region.
 //!
 //! # Cost
 //!
 //! A call does two bisections of closed-form arithmetic (about 100 evaluations of square roots
-//! and one sine/cosine pair each; 6–10 µs median on the loaded 2-core machine the bench ran on,
-//! see `benches/curves.rs`); the simulation calls it once per panel when the front strikes.
+//! and one sine/cosine pair each: microseconds, as `benches/curves.rs` measures); the simulation calls it once per panel when the front strikes.
 
 use core::f64::consts::FRAC_PI_2;
 
@@ -178,14 +177,19 @@ pub fn regular_reflection_coefficient(
 
 // ---------------------------------------------------------------------------------------------
 
-// Not `clamp` here or below: it passes NaN through, and NaN must read as the lower bound.
-#[allow(clippy::manual_clamp)]
+#[expect(
+    clippy::manual_clamp,
+    reason = "`clamp` passes NaN through, and NaN must read as the lower bound"
+)]
 fn clamp_angle(a: f64) -> f64 {
     // `max` turns NaN into 0.
     a.max(0.0).min(FRAC_PI_2)
 }
 
-#[allow(clippy::manual_clamp)]
+#[expect(
+    clippy::manual_clamp,
+    reason = "`clamp` passes NaN through, and NaN must read as the lower bound"
+)]
 fn clamp_overpressure(ps: f64) -> f64 {
     ps.max(MIN_OVERPRESSURE).min(MAX_OVERPRESSURE)
 }
@@ -347,7 +351,7 @@ mod tests {
 
     #[test]
     fn critical_angles_of_the_reference() {
-        // formulas.csv F11: strong shock 39.97 deg, 1 psi 65.6 deg.
+        // Von Neumann's detachment criterion (Ben-Dor 2007): strong shock 39.97 deg, 1 psi 65.6 deg.
         let strong = transition_angle(1e11).to_degrees();
         assert!((strong - 39.97).abs() < 0.02, "{strong}");
         let one_psi = transition_angle(6_894.757).to_degrees();

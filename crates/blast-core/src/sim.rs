@@ -71,7 +71,9 @@ use crate::BlastError;
 use crate::body::{Pose, RigidBody, projected_area};
 use crate::curves::Charge;
 use crate::error::{finite, non_negative};
-use crate::loading::{BlastLoader, BodyLoad, BodyShape, LoadingParams, LoadingStatus, PanelRecord};
+use crate::loading::{
+    BlastLoader, BodyHandle, BodyLoad, BodyShape, LoadingParams, LoadingStatus, PanelRecord,
+};
 use crate::mesh::{MassProperties, Mesh};
 use crate::panel::{Panel, PanelGranularity};
 
@@ -146,8 +148,13 @@ pub struct World {
     loader: BlastLoader,
     bodies: Vec<RigidBody>,
     received: Vec<ReceivedImpulse>,
+    /// The loader's handle of each body, by body index.
+    handles: Vec<BodyHandle>,
     poses: Vec<Pose>,
-    loads: Vec<BodyLoad>,
+    /// The loader's output of a step.
+    loads: Vec<(BodyHandle, BodyLoad)>,
+    /// The same, one per body (zero for a body not loaded in the step).
+    body_loads: Vec<BodyLoad>,
     fixed: Vec<bool>,
 }
 
@@ -163,8 +170,10 @@ impl World {
             loader: BlastLoader::new(charge, params.loading)?,
             bodies: Vec::new(),
             received: Vec::new(),
+            handles: Vec::new(),
             poses: Vec::new(),
             loads: Vec::new(),
+            body_loads: Vec::new(),
             fixed: Vec::new(),
         })
     }
@@ -217,7 +226,12 @@ impl World {
     ) -> Result<usize, BlastError> {
         let body = RigidBody::new(mass, pose)?;
         shape.center_of_mass = body.local_center_of_mass();
-        let id = self.loader.add_body(shape, &body.pose())?;
+        let handle = self.loader.add_body(shape, &body.pose())?;
+        let id = self.bodies.len();
+        // A world never removes bodies, so its loader fills its slots in order: a body's slot is
+        // its index (which `step` relies on to look poses up).
+        debug_assert_eq!(handle.index() as usize, id);
+        self.handles.push(handle);
         self.bodies.push(body);
         self.received.push(ReceivedImpulse::default());
         self.fixed.push(false);
@@ -264,16 +278,25 @@ impl World {
         let t0 = self.loader.time();
         self.poses.clear();
         self.poses.extend(self.bodies.iter().map(RigidBody::pose));
-        self.loader.step(dt, &self.poses, &mut self.loads)?;
+        let poses = &self.poses;
+        self.loader
+            .step(dt, |h| poses[h.index() as usize], &mut self.loads)?;
+        self.body_loads.clear();
+        self.body_loads
+            .resize(self.bodies.len(), BodyLoad::default());
+        for &(h, load) in &self.loads {
+            self.body_loads[h.index() as usize] = load;
+        }
         let p = &self.params;
         for (i, body) in self.bodies.iter_mut().enumerate() {
-            let load = self.loads[i];
+            let load = self.body_loads[i];
+            let handle = self.handles[i];
             self.received[i].linear += load.impulse;
             self.received[i].angular += load.angular_impulse;
             if self.fixed[i] {
                 continue;
             }
-            let status = self.loader.status(i)?;
+            let status = self.loader.status(handle)?;
             if p.hold_until_struck && status == LoadingStatus::Waiting {
                 continue;
             }
@@ -283,7 +306,8 @@ impl World {
                 let v = body.linear_velocity();
                 let speed = v.length();
                 if speed > 0.0 {
-                    let area = projected_area(self.loader.panels(i)?, body.rotation(), v / speed);
+                    let area =
+                        projected_area(self.loader.panels(handle)?, body.rotation(), v / speed);
                     p.damping * 0.5 * p.air_density * p.drag_coefficient * area
                 } else {
                     0.0
@@ -328,9 +352,25 @@ impl World {
         self.loader.charge()
     }
 
-    /// The loading engine (panel records, statuses).
+    /// The loading engine (panel records, statuses); [`Self::body_handle`] gives a body's
+    /// handle in it.
     pub fn loader(&self) -> &BlastLoader {
         &self.loader
+    }
+
+    /// The loader's handle of body `i`, for the queries of [`Self::loader`].
+    ///
+    /// # Errors
+    /// [`BlastError::UnknownIndex`] if there is none.
+    pub fn body_handle(&self, i: usize) -> Result<BodyHandle, BlastError> {
+        self.handles
+            .get(i)
+            .copied()
+            .ok_or(BlastError::UnknownIndex {
+                what: "body",
+                index: i,
+                len: self.handles.len(),
+            })
     }
 
     /// Number of bodies.
@@ -383,7 +423,7 @@ impl World {
     /// # Errors
     /// [`BlastError::UnknownIndex`] if there is none.
     pub fn loading_status(&self, i: usize) -> Result<LoadingStatus, BlastError> {
-        self.loader.status(i)
+        self.loader.status(self.body_handle(i)?)
     }
 
     /// When body `i` finished loading (the end of its last pulse, s), if it has.
@@ -391,7 +431,7 @@ impl World {
     /// # Errors
     /// [`BlastError::UnknownIndex`] if there is none.
     pub fn loading_finished_at(&self, i: usize) -> Result<Option<f64>, BlastError> {
-        Ok(match self.loader.status(i)? {
+        Ok(match self.loading_status(i)? {
             LoadingStatus::Finished { at, .. } => Some(at),
             _ => None,
         })
@@ -407,7 +447,7 @@ impl World {
     /// # Errors
     /// [`BlastError::UnknownIndex`] if there is none.
     pub fn panels(&self, i: usize) -> Result<&[Panel], BlastError> {
-        self.loader.panels(i)
+        self.loader.panels(self.body_handle(i)?)
     }
 
     /// Panel `panel` of body `body`: its strike (pulse, time, angle) and received impulse, for
@@ -416,7 +456,7 @@ impl World {
     /// # Errors
     /// [`BlastError::UnknownIndex`] if there is none.
     pub fn panel_record(&self, body: usize, panel: usize) -> Result<PanelRecord, BlastError> {
-        self.loader.panel_record(body, panel)
+        self.loader.panel_record(self.body_handle(body)?, panel)
     }
 }
 

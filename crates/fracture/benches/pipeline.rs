@@ -1,14 +1,13 @@
 //! The whole pipeline on a 1 m × 1 m pane: crack growth on a 2048² grid with a_c chosen for
 //! about 1000 fragments, fragment extraction, and spade triangulation of every fragment.
 //!
-//! Side by side, in the same process, the usual alternative: a Voronoi shatter of the same pane
-//! into the same number of fragments (`voronator` 0.2.1, cells clipped to the pane, then the
-//! same spade triangulation, one reused [`Triangulator`] for both), and the same pattern on an
-//! 8192² grid. Besides criterion's own
-//! report, the bench prints a summary with interleaved medians and the two ratios the README
-//! quotes (targets: ours / Voronoi ≤ 1.0, 8192² / 2048² ≤ 1.5), then the stage split (growth,
-//! fragments, triangulation; voronator's diagram and the triangulation of its cells), each
-//! stage timed on its own.
+//! Side by side, in the same process, a peer: a Voronoi shatter of the same pane into the same
+//! number of fragments (`voronator`, cells clipped to the pane, then the same spade
+//! triangulation, one reused [`Triangulator`] for both), and the same pattern on an 8192²
+//! grid. Besides criterion's own report, the bench prints a summary with interleaved medians
+//! and the two ratios the README quotes (ours / Voronoi, 8192² / 2048²), then the stage split
+//! (growth, fragments, triangulation; voronator's diagram and the triangulation of its cells),
+//! each stage timed on its own.
 //!
 //! Run with `cargo bench -p fracture`.
 
@@ -158,7 +157,7 @@ fn main() {
         "== fracture pipeline summary (1 m x 1 m pane, a_c = {a_c:.6} m, interleaved medians of 41) =="
     );
     println!(
-        "ours, 2048² grid : {:8.3} ms  ({} fragments, {} triangles; target <= 5 ms)",
+        "ours, 2048² grid : {:8.3} ms  ({} fragments, {} triangles)",
         ms(m_ours),
         counts.0.0,
         counts.0.1
@@ -175,14 +174,8 @@ fn main() {
         counts.2.0,
         counts.2.1
     );
-    println!(
-        "ratio ours / voronoi     : {:.3}  (target <= 1.0)",
-        ms(m_ours) / ms(m_vor)
-    );
-    println!(
-        "ratio 8192² / 2048²      : {:.3}  (target <= 1.5)",
-        ms(m_fine) / ms(m_ours)
-    );
+    println!("ratio ours / voronoi     : {:.3}", ms(m_ours) / ms(m_vor));
+    println!("ratio 8192² / 2048²      : {:.3}", ms(m_fine) / ms(m_ours));
     stages(&mut engine, &mut tri, &outline, &p2048, &p8192, &sites);
     c.final_summary();
 }

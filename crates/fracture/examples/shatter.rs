@@ -1,8 +1,8 @@
-//! Shatters a 1 m × 1 m pane and prints what came out.
+//! Shatters a 1 m × 1 m, 6 mm glass pane and prints what came out.
 //!
 //! `cargo run --release -p fracture --example shatter -- [a_c metres] [grid cells]`
 
-use fracture::{FractureParams, Fracturer, Outline};
+use fracture::{FractureParams, Fracturer, Outline, ShatterParams};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -16,24 +16,31 @@ fn main() {
     };
     let mut engine = Fracturer::new();
     let start = std::time::Instant::now();
-    let pattern = match engine.grow(&pane, &params) {
-        Ok(p) => p,
+    let shattered = match engine.shatter(&pane, &params, &ShatterParams::DEFAULT) {
+        Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
             std::process::exit(2);
         }
     };
-    let fragments = engine.fragments(&pattern);
     let elapsed = start.elapsed();
+    let pattern = &shattered.pattern;
     let s = pattern.stats();
     let length: f64 = pattern
         .cracks()
         .iter()
         .map(|c| (c.end - c.start).length())
         .sum();
+    let mass: f64 = shattered.shards.iter().map(|s| s.mass.mass).sum();
+    let triangles: usize = shattered
+        .shards
+        .iter()
+        .map(|s| s.mesh.surface.len() + s.mesh.interior.len())
+        .sum();
     println!(
-        "{} fragments, {} crack edges ({length:.2} m), {} rounds, grid {} tiles / {} KiB, {:.2} ms",
-        fragments.len(),
+        "{} shards ({mass:.3} kg, {triangles} render triangles), {} crack edges ({length:.2} m), \
+         {} rounds, grid {} tiles / {} KiB, {:.2} ms",
+        shattered.shards.len(),
         s.edges,
         s.rounds,
         s.grid.tiles,

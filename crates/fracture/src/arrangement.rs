@@ -24,8 +24,8 @@ use alloc::vec::Vec;
 use glam::DVec2;
 
 use crate::geom::pseudo_angle;
-use crate::growth::{CrackPattern, Fracturer};
 use crate::outline::signed_area;
+use crate::pattern::CrackPattern;
 
 /// One fragment: a face of the crack arrangement.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,7 +39,7 @@ pub struct Fragment {
     pub round: u32,
 }
 
-/// Scratch buffers of the face extraction, kept by [`Fracturer`].
+/// Scratch buffers of the face extraction, kept by [`Fracturer`](crate::Fracturer).
 #[derive(Debug, Default)]
 pub(crate) struct FaceScratch {
     splits: Vec<(u32, f64, u32)>,
@@ -113,15 +113,11 @@ fn bucket_by<T: Copy>(
 impl CrackPattern {
     /// The fragments: faces of the arrangement of cracks and outline (see the
     /// [module docs](crate::arrangement)).
+    ///
+    /// Allocates fresh scratch buffers; [`Fracturer::fragments`](crate::Fracturer::fragments)
+    /// reuses an engine's.
     pub fn fragments(&self) -> Vec<Fragment> {
-        Fracturer::new().fragments(self)
-    }
-}
-
-impl Fracturer {
-    /// [`CrackPattern::fragments`], reusing this engine's scratch buffers.
-    pub fn fragments(&mut self, pattern: &CrackPattern) -> Vec<Fragment> {
-        extract(pattern, &mut self.faces)
+        extract(self, &mut FaceScratch::default())
     }
 }
 

@@ -1,11 +1,48 @@
 //! # fracture
 //!
-//! Rapid-fracture crack patterns for thin panels, after Neff & Fiume, *A Visual Model for Blast
-//! Waves and Fracture* (Graphics Interface 1999), section 3: a crack tree grows from a
-//! micro-crack, forks every time each of its propagating edges has grown by the critical crack
-//! length a_c, and stops edges where they run into other cracks or the panel's outline. The
-//! faces the cracks close are the fragments; they are triangulated and extruded to 3D shards
-//! with exact mass properties, ready to become rigid bodies.
+//! Shatters thin panes (glass windows, tiles, thin panels) into physically sized fragments
+//! after Neff & Fiume, *A Visual Model for Blast Waves and Fracture* (Graphics Interface
+//! 1999), section 3: a crack tree grows from a micro-crack, forks every time each of its
+//! propagating edges has grown by the critical crack length a_c, and stops edges where they
+//! run into other cracks or the pane's outline. The faces the cracks close are the fragments;
+//! they are triangulated and extruded to 3D shards with exact mass properties, ready to
+//! become rigid bodies. A blast coupling decides from a charge whether a pane breaks and how
+//! finely.
+//!
+//! ## Example
+//!
+//! ```
+//! use fracture::{FractureParams, Outline, ShatterParams, shatter};
+//! use fracture::glam::DVec2;
+//!
+//! // A 1.2 m × 0.8 m window, cracks from near its centre, with the paper's Fig. 11 variations.
+//! let pane = Outline::rectangle(1.2, 0.8)?;
+//! let params = FractureParams {
+//!     crack_length: 0.05,                // a_c, metres
+//!     origins: vec![DVec2::new(0.6, 0.4)],
+//!     angle_variation_deg: 20.0,
+//!     wiggle_probability: 0.3,
+//!     wiggle_angle_deg: 20.0,
+//!     ..FractureParams::DEFAULT
+//! };
+//! // 6 mm of 2500 kg/m³ glass, textured over the outline's bounding box.
+//! let shattered = shatter(&pane, &params, &ShatterParams::DEFAULT)?;
+//!
+//! // The shards tile the pane: their masses add up to the pane's.
+//! let mass: f64 = shattered.shards.iter().map(|s| s.mass.mass).sum();
+//! assert!((mass - pane.area() * 0.006 * 2500.0).abs() < 1e-9);
+//! for shard in &shattered.shards {
+//!     // Each shard's frame is at its centre of mass, `shard.position` in the pane.
+//!     assert_eq!(shard.mass.center_of_mass, fracture::glam::DVec3::ZERO);
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! [`Fracturer`] does the same ([`Fracturer::shatter`]) and keeps its buffers for the next
+//! pane; its steps are public too ([`Fracturer::grow`], [`Fracturer::fragments`],
+//! [`triangulate`], [`shard::extrude`]) for callers who want only the pattern or their own
+//! meshes. [`coupling`] goes from a blast-core charge and a pane's pose to the pattern's
+//! parameters, with an example from charge to shards.
 //!
 //! ## The model
 //!
@@ -15,7 +52,7 @@
 //!   queue, to which every fork's two children are appended in random order
 //!   ([`ForkChoice::Fifo`], the default) or a random propagating edge ([`ForkChoice::Random`]).
 //!   The stochastic variations of §3.4 perturb each fork's angle and let straight extensions
-//!   *wiggle*.
+//!   *wiggle*. The result is a [`CrackPattern`].
 //! - **Collisions** ([`grid`]): the paper's "bit bucket" — an occupancy grid whose cells hold
 //!   the ids of the edges that crossed them. Growth runs in continuous time (every tip at the
 //!   same speed, a_c per round), each edge marked in the grid a stretch ahead of its tip, so
@@ -23,25 +60,29 @@
 //!   skipped, and the later arrival stops exactly on the other (the exact intersection of the
 //!   two edges' rays, snapped onto the hit edge so both share one vertex). Only the colliding
 //!   edge stops. The pattern does not depend on the grid's resolution, to the bit; only the
-//!   work does. The
-//!   grid is sparse (16 × 16-cell blocks of (edge, cell mask) entries allocated on first touch,
-//!   in touch order): memory follows the crack length, not the grid area.
+//!   work does. The grid is sparse: memory follows the crack length, not the grid area
+//!   ([`GridMemory`]).
 //! - **Fragments** ([`arrangement`]): the faces of the planar arrangement of cracks and outline,
 //!   found by cutting edges at their (known) hit points, pruning dangling branches and tracing
-//!   faces in a half-edge graph. Each fragment records the round in which it closed.
-//! - **Triangles and shards** ([`triangulate`], [`shard`]): spade's constrained Delaunay
-//!   triangulation of each fragment, then extrusion to the panel's thickness with caps, side
-//!   walls, normals, UVs and the exact volume, centre of mass and inertia tensor.
+//!   faces in a half-edge graph. Each [`Fragment`] records the round in which it closed.
+//! - **Triangles and shards** ([`triangulate`], [`shard`], [`shatter`](mod@shatter)): spade's
+//!   constrained Delaunay triangulation of each fragment, then extrusion to the pane's
+//!   thickness with caps, side walls, normals, UVs and the exact mass, centre of mass and
+//!   inertia tensor (blast-core's [`MassProperties`], the type its rigid bodies take).
 //! - **Coupling** ([`coupling`]): a blast pressure on a simply supported pane gives the peak
-//!   bending stress (Timoshenko/Roark plate coefficients); below the glass's breaking stress the
-//!   pane holds, above it the Griffith relation gives the a_c that seeds the pattern.
+//!   bending stress (Timoshenko & Woinowsky-Krieger / Roark plate coefficients); below the
+//!   glass's breaking stress the pane holds, above it the Griffith relation gives the a_c that
+//!   seeds the pattern.
 //!
 //! ## Conventions
 //!
-//! - **Units**: SI throughout — metres, m², kg, Pa; angles are degrees where a field name ends
-//!   in `_deg`, radians nowhere in the public API.
+//! - **Units**: SI throughout — metres, m², kg, kg/m³, Pa; angles are degrees where a field
+//!   name ends in `_deg`, radians nowhere in the public API.
+//! - **Pane coordinates**: the outline lies in the xy plane, y up, in metres (a rectangle from
+//!   [`Outline::rectangle`] spans `[0, w] × [0, h]`); shards span `z ∈ [−t/2, t/2]`, the front
+//!   cap facing +z.
 //! - **Orientation**: outlines, fragments and triangles are counter-clockwise (interior on the
-//!   left) in a y-up panel frame; [`Outline::new`] reverses clockwise input.
+//!   left); [`Outline::new`] reverses clockwise input.
 //! - **Branch angle**: [`FractureParams::branch_angle_deg`] is the angle *between the two
 //!   children* of a fork; each child turns by half of it from its parent.
 //! - **Determinism**: every random choice comes from PCG32 seeded with
@@ -54,50 +95,14 @@
 //! ## Features
 //!
 //! - `std` (default): float maths through `std`.
-//! - `libm`: float maths through `libm`, for `no_std` targets (growth, fragments, shards and
-//!   coupling are `no_std` + `alloc`; CI builds them for `thumbv7em-none-eabihf`).
+//! - `libm`: float maths through `libm`, for `no_std` targets and the same bits on every
+//!   platform (growth, fragments, shards and coupling are `no_std` + `alloc`; they build for
+//!   `thumbv7em-none-eabihf`).
 //! - `triangulation` (default, implies `std` because spade's default features need it): the
-//!   [`triangulate`] module.
+//!   [`triangulate`] module and [`shatter`](mod@shatter).
 //!
-//! One of `std` and `libm` is required.
-//!
-//! ## Example
-//!
-//! ```
-//! use fracture::{FractureParams, Fracturer, Outline};
-//! use fracture::shard::{extrude, UvRect};
-//! use fracture::triangulate::triangulate;
-//! use glam::DVec2;
-//!
-//! // A 1.2 m × 0.8 m window, cracks from near its centre, the paper's Fig. 11 style variations.
-//! let pane = Outline::rectangle(1.2, 0.8)?;
-//! let params = FractureParams {
-//!     crack_length: 0.05,                // a_c, metres
-//!     origins: vec![DVec2::new(0.6, 0.4)],
-//!     branch_angle_deg: 35.0,            // between the two children
-//!     angle_variation_deg: 20.0,
-//!     wiggle_probability: 0.3,
-//!     wiggle_angle_deg: 20.0,
-//!     grid_resolution: 512,
-//!     ..FractureParams::DEFAULT
-//! };
-//! let mut engine = Fracturer::new();     // keeps its buffers for the next pattern
-//! let pattern = engine.grow(&pane, &params)?;
-//! let fragments = engine.fragments(&pattern);
-//!
-//! // The fragments tile the pane exactly.
-//! let total: f64 = fragments.iter().map(|f| f.area).sum();
-//! assert!((total - pane.area()).abs() < 1e-9 * pane.area());
-//!
-//! // Each fragment becomes a 6 mm glass shard with exact mass properties.
-//! let uv = UvRect { origin: DVec2::ZERO, size: DVec2::new(1.2, 0.8) };
-//! for f in &fragments {
-//!     let triangles = triangulate(&f.polygon)?;
-//!     let shard = extrude(&f.polygon, &triangles, 0.006, 2500.0, uv);
-//!     assert!((shard.mass.volume - f.area * 0.006).abs() < 1e-12);
-//! }
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
+//! One of `std` and `libm` is required. The crate re-exports the versions of [`glam`] and
+//! [`blast_core`] its API uses.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(rustdoc::broken_intra_doc_links)]
 
@@ -106,6 +111,7 @@ extern crate alloc;
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("fracture needs either the `std` or the `libm` feature for float maths");
 
+mod engine;
 mod geom;
 mod math;
 
@@ -115,16 +121,31 @@ pub mod grid;
 pub mod growth;
 pub mod outline;
 pub mod params;
+pub mod pattern;
 pub mod rng;
 pub mod shard;
 #[cfg(feature = "triangulation")]
+pub mod shatter;
+#[cfg(feature = "triangulation")]
 pub mod triangulate;
 
+pub use blast_core;
+pub use blast_core::mesh::MassProperties;
+pub use glam;
+
 pub use arrangement::Fragment;
+pub use engine::Fracturer;
 pub use grid::GridMemory;
-pub use growth::{Crack, CrackEnd, CrackPattern, Fracturer, GrowthStats};
 pub use outline::{Outline, OutlineError};
 pub use params::{ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG, ParamError};
+pub use pattern::{Crack, CrackEnd, CrackPattern, GrowthStats};
+#[cfg(feature = "triangulation")]
+pub use shatter::{PaneShard, ShatterError, ShatterParams, Shattered, shatter};
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(all(doctest, feature = "triangulation"))]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 
 /// Grows the pattern of `params` in `outline` with a fresh [`Fracturer`].
 ///

@@ -4,7 +4,10 @@
 //! (with or without `std`) the pure-Rust `libm` crate is used, as glam does: the same bits on
 //! every platform, so a seed gives the same pattern everywhere. With `std` alone the platform's
 //! maths library is used (`sin`, `cos`, ... may differ in the last bit between platforms).
-#![allow(dead_code)]
+#![expect(
+    dead_code,
+    reason = "the full routing table: not every function is used in every configuration"
+)]
 
 #[cfg(all(feature = "std", not(feature = "libm")))]
 mod imp {
@@ -152,3 +155,20 @@ mod imp {
 
 #[cfg(any(feature = "std", feature = "libm"))]
 pub use imp::*;
+
+/// `acos` from the platform's maths library whenever `std` is on, even with `libm` (then
+/// `libm`'s without `std`): the one exception to the routing above, for the angle of
+/// incidence of [`pane_load`](crate::coupling::pane_load). The bake computed that angle with
+/// `std`'s `acos` before the coupling moved here, and `libm`'s differs from glibc's in the last
+/// bit for about one input in twenty: keeping `std`'s keeps the bake's files byte for byte.
+#[inline]
+pub fn acos_platform_first(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.acos()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        imp::acos(x)
+    }
+}

@@ -3,8 +3,8 @@
 //! Patterns must be reproducible from a `u64` seed on every platform and every release, so the
 //! generator is fixed by name: **PCG32** (O'Neill's `pcg32`, a 64-bit LCG with the XSH-RR output
 //! permutation, multiplier `6364136223846793005`) as implemented by [`rand_pcg::Pcg32`]. It is
-//! seeded with `Pcg32::new(seed, STREAM)` where [`STREAM`] is the PCG reference stream constant
-//! `0xa02b_dbf7_bb3c_0a7`, so the state sequence follows the reference implementation exactly.
+//! seeded with `Pcg32::new(seed, 0x0a02_bdbf_7bb3_c0a7)`, the PCG reference stream constant, so
+//! the state sequence follows the reference implementation exactly.
 //!
 //! Floats are drawn from 53 random bits (`u64 >> 11` times 2⁻⁵³), which is exact in IEEE-754
 //! double precision and therefore identical everywhere. The order in which the growth draws
@@ -14,7 +14,7 @@ use rand_core::Rng as _;
 use rand_pcg::Pcg32;
 
 /// The PCG stream (increment selector) used for every pattern: the PCG reference constant.
-pub const STREAM: u64 = 0x0a02_bdbf_7bb3_c0a7;
+pub(crate) const STREAM: u64 = 0x0a02_bdbf_7bb3_c0a7;
 
 /// A thin wrapper around [`Pcg32`] with the few draws the growth needs.
 #[derive(Debug, Clone)]

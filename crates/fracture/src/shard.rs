@@ -13,6 +13,8 @@
 
 use alloc::vec::Vec;
 
+use blast_core::BlastError;
+use blast_core::mesh::{MassProperties, Mesh};
 use glam::{DMat3, DVec2, DVec3};
 
 use crate::geom::cross;
@@ -52,30 +54,29 @@ pub struct ShardMesh {
     pub interior: Vec<[u32; 3]>,
 }
 
-/// Mass properties of a uniform-density shard.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MassProperties {
-    /// Volume, m³.
-    pub volume: f64,
-    /// Mass, kg.
-    pub mass: f64,
-    /// Centre of mass in panel coordinates, metres (`z = 0`, mid-thickness).
-    pub centroid: DVec3,
-    /// Inertia tensor about the centre of mass, panel axes, kg·m².
-    pub inertia: DMat3,
-}
-
 /// A fragment extruded to a 3D shard.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Shard {
     /// The render mesh.
     pub mesh: ShardMesh,
-    /// Exact mass properties for a rigid body.
+    /// Exact mass properties for a rigid body, in panel coordinates: the centre of mass is
+    /// the fragment's area centroid at `z = 0` (mid-thickness), the inertia tensor is about
+    /// it, along the panel's axes.
     pub mass: MassProperties,
 }
 
 /// Mass properties of the prism over `polygon` (counter-clockwise, metres) with `thickness`
-/// (m) and `density` (kg/m³).
+/// (m) and `density` (kg/m³), in closed form (Green's theorem over the polygon, exact
+/// integration through the thickness): the mass, the centre of mass in panel coordinates
+/// (`z = 0`, mid-thickness) and the inertia tensor about it along the panel's axes. The volume
+/// is `mass / density`.
+///
+/// The result is not validated: a degenerate polygon gives a zero mass or a singular tensor,
+/// which [`MassProperties::new`] would refuse.
+///
+/// # Panics
+///
+/// If `polygon` is empty.
 pub fn prism_mass_properties(polygon: &[DVec2], thickness: f64, density: f64) -> MassProperties {
     // Area moments about a local origin (the first vertex, for conditioning), by Green's theorem.
     let o = polygon[0];
@@ -110,9 +111,8 @@ pub fn prism_mass_properties(polygon: &[DVec2], thickness: f64, density: f64) ->
     let izz = rho * t * (jxx + jyy);
     let ixy = -rho * t * jxy;
     MassProperties {
-        volume,
         mass,
-        centroid: (o + c).extend(0.0),
+        center_of_mass: (o + c).extend(0.0),
         inertia: DMat3::from_cols(
             DVec3::new(ixx, ixy, 0.0),
             DVec3::new(ixy, iyy, 0.0),
@@ -124,6 +124,10 @@ pub fn prism_mass_properties(polygon: &[DVec2], thickness: f64, density: f64) ->
 /// Extrudes `polygon` (counter-clockwise, metres) with its `triangles` (from
 /// [`triangulate`](crate::triangulate::triangulate) or any other source) to `thickness`
 /// metres, with `density` kg/m³ and cap UVs from `uv`.
+///
+/// # Panics
+///
+/// If `polygon` is empty.
 pub fn extrude(
     polygon: &[DVec2],
     triangles: &[[u32; 3]],
@@ -179,6 +183,38 @@ pub fn extrude(
     }
 }
 
+/// The closed prism of a counter-clockwise `polygon` with its `triangles`, extruded to
+/// `thickness` metres about `z = 0`, as blast-core's [`Mesh`] (shared vertices, outward
+/// triangles): the front cap at `z = +t/2` facing +z (vertices `0..n`), the back cap at
+/// `−t/2` (vertices `n..2n`), two triangles per side. It is the collider or blast panel of a
+/// shard; [`extrude`] makes the render mesh.
+///
+/// # Errors
+///
+/// [`BlastError::InvalidMesh`] when the prism is not a closed, non-degenerate mesh (a
+/// triangle index out of range, a zero-area triangle, ...).
+pub fn prism_mesh(
+    polygon: &[DVec2],
+    triangles: &[[u32; 3]],
+    thickness: f64,
+) -> Result<Mesh, BlastError> {
+    let n = polygon.len() as u32;
+    let h = 0.5 * thickness;
+    let mut vertices: Vec<DVec3> = polygon.iter().map(|p| p.extend(h)).collect();
+    vertices.extend(polygon.iter().map(|p| p.extend(-h)));
+    let mut tris = Vec::with_capacity(2 * triangles.len() + 2 * polygon.len());
+    for t in triangles {
+        tris.push(*t);
+        tris.push([t[0] + n, t[2] + n, t[1] + n]);
+    }
+    for i in 0..n {
+        let j = (i + 1) % n;
+        tris.push([n + i, n + j, j]);
+        tris.push([n + i, j, i]);
+    }
+    Mesh::new(vertices, tris)
+}
+
 /// The volume enclosed by a closed mesh (divergence theorem), m³: a check on [`extrude`].
 pub fn mesh_volume(mesh: &ShardMesh) -> f64 {
     let mut v6 = 0.0;
@@ -211,7 +247,7 @@ mod tests {
         let m = prism_mass_properties(&poly, c, rho);
         let mass = rho * a * b * c;
         assert!((m.mass - mass).abs() < 1e-9);
-        assert!((m.centroid - DVec3::new(2.0, 1.5, 0.0)).length() < 1e-12);
+        assert!((m.center_of_mass - DVec3::new(2.0, 1.5, 0.0)).length() < 1e-12);
         let ixx = mass * (b * b + c * c) / 12.0;
         let iyy = mass * (a * a + c * c) / 12.0;
         let izz = mass * (a * a + b * b) / 12.0;
@@ -253,7 +289,51 @@ mod tests {
             },
         );
         let v = mesh_volume(&s.mesh);
-        assert!((v - s.mass.volume).abs() < 1e-15, "{v} {}", s.mass.volume);
-        assert!((s.mass.volume - 1.5 * 0.01).abs() < 1e-15);
+        let volume = s.mass.mass / 2500.0;
+        assert!((v - volume).abs() < 1e-15, "{v} {volume}");
+        assert!((volume - 1.5 * 0.01).abs() < 1e-15);
+    }
+
+    #[cfg(feature = "triangulation")]
+    #[test]
+    fn prism_mass_matches_the_fracture_crates_closed_form() {
+        // An L-shaped (non-convex) fragment: two independent computations of mass properties,
+        // blast-core's polyhedral integration of the prism mesh and the closed-form prism,
+        // must agree.
+        let poly = alloc::vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(0.3, 0.0),
+            DVec2::new(0.3, 0.1),
+            DVec2::new(0.1, 0.1),
+            DVec2::new(0.1, 0.25),
+            DVec2::new(0.0, 0.25),
+        ];
+        let tris = crate::triangulate::triangulate(&poly).unwrap();
+        let closed = extrude(
+            &poly,
+            &tris,
+            0.006,
+            2500.0,
+            UvRect {
+                origin: DVec2::ZERO,
+                size: DVec2::ONE,
+            },
+        )
+        .mass;
+        let c = DVec2::new(closed.center_of_mass.x, closed.center_of_mass.y);
+        let local: Vec<DVec2> = poly.iter().map(|&p| p - c).collect();
+        let mesh = prism_mesh(&local, &tris, 0.006).unwrap();
+        let poly_mass = MassProperties::from_mesh(&mesh, 2500.0).unwrap();
+        assert!((poly_mass.mass - closed.mass).abs() < 1e-12 * closed.mass);
+        assert!(poly_mass.center_of_mass.length() < 1e-12);
+        for i in 0..3 {
+            for j in 0..3 {
+                let (a, b) = (poly_mass.inertia.col(i)[j], closed.inertia.col(i)[j]);
+                assert!(
+                    (a - b).abs() < 1e-9 * closed.inertia.col(2).z,
+                    "I[{i}][{j}]: {a} vs {b}"
+                );
+            }
+        }
     }
 }

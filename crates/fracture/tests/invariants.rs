@@ -1,4 +1,4 @@
-//! Property tests of the fragment invariants (issue section 5) over many seeds, parameter sets
+//! Property tests of the fragment invariants over many seeds, parameter sets
 //! and outlines (rectangles and non-convex polygons), under a time budget: the case count keeps
 //! the whole file within a few seconds in a debug build. A failing case prints its inputs.
 

@@ -12,14 +12,14 @@
 
 use std::time::Instant;
 
+use bake::glb::{Animation, Document, Node, Track};
+use bake::scene::LoadedScene;
 use eframe::egui;
 use egui_kittest::{Harness, SnapshotOptions};
 use glam::{Quat, Vec3};
 use viewer::app::preview::{box_mesh, material, scene_document};
-use viewer::glb::{Animation, Document, Node, Track};
 use viewer::render::offscreen::{Offscreen, render_contact_sheet};
 use viewer::render::{Extras, OrbitCamera, SceneModel, View};
-use viewer::scene::LoadedScene;
 
 /// Software rasterisers differ in the last bit of a few edge pixels: allow a little.
 fn options() -> SnapshotOptions {
@@ -158,7 +158,7 @@ fn moving_shards(n: usize) -> Document {
         let idx = m.primitives[0].indices.clone();
         m.primitives[0].indices = idx[..24].to_vec();
         m.primitives[0].material = 0;
-        m.primitives.push(viewer::glb::Primitive {
+        m.primitives.push(bake::glb::Primitive {
             indices: idx[24..].to_vec(),
             material: 1,
         });
@@ -318,8 +318,7 @@ fn the_fracture_mode_draws_the_pattern() {
 #[test]
 fn the_baked_window_renders_as_a_contact_sheet() {
     let scene = LoadedScene::open("window").unwrap();
-    let baked =
-        viewer::bake::simulate(&scene, &viewer::bake::Overrides::default(), |_| {}).unwrap();
+    let baked = bake::simulate(&scene, &bake::Overrides::default(), |_| {}).unwrap();
     let doc = baked.to_document();
     let charges: Vec<([f32; 3], f32)> = scene
         .scene

@@ -193,7 +193,7 @@ fn a_bad_file_dropped_on_the_window_shows_an_error() {
 
 #[test]
 fn a_dropped_animation_plays_back_and_scrubs() {
-    use viewer::glb::{Animation, Document, Node, Track};
+    use bake::glb::{Animation, Document, Node, Track};
     let mut doc = Document {
         meshes: vec![viewer::app::preview::box_mesh("b", [0.2; 3])],
         materials: vec![viewer::app::preview::material("brick")],
@@ -341,7 +341,7 @@ fn simulate_runs_off_the_ui_thread_into_a_timeline() {
 }
 
 #[test]
-fn export_writes_the_pattern_through_bake_fracture() {
+fn export_writes_the_pattern_with_the_bake_writers() {
     let dir = tempfile::tempdir().unwrap();
     let mut h = harness(small_pattern());
     h.state_mut().export_dir = dir.path().to_path_buf();
@@ -355,11 +355,6 @@ fn export_writes_the_pattern_through_bake_fracture() {
         json.exists() || !a.errors.is_empty()
     });
     if let Some(e) = h.state().errors.last() {
-        // Until `bake fracture` lands, its stub refuses the arguments: nothing to check yet.
-        if e.contains("not implemented yet") || e.contains("unexpected argument") {
-            eprintln!("skipped: `bake fracture` is not written yet ({e})");
-            return;
-        }
         panic!("export failed: {e}");
     }
     let text = std::fs::read_to_string(&json).unwrap();

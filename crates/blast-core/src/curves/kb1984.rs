@@ -1,8 +1,8 @@
 //! Kingery & Bulmash 1984 (ARBRL-TR-02555) metric coefficients, as tabulated in UFC 3-340-02.
 //!
-//! Generated from `shared/reference/blast/kb1984_coefficients.csv` (metric rows), with the
-//! verdicts of `kb1984_coefficient_discrepancies.csv` applied (every value here is the "A" value
-//! of its discrepancy row; D5 is discussed in the parent module). Form:
+//! Where independent copies of the tables disagree, the value here is the one most copies give
+//! (the one open case, a surface-burst impulse coefficient, is discussed in the parent module).
+//! Form:
 //! `U = K0 + K1·log10(Z)`, `log10(Y) = Σ C_i·U^i`, Z in m/kg^(1/3).
 //!
 //! Units of Y: pressures kPa; impulses kPa·ms/kg^(1/3); times ms/kg^(1/3); shock velocity m/ms.

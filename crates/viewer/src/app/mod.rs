@@ -360,25 +360,24 @@ impl ViewerApp {
         });
     }
 
-    /// Writes the current pattern as `kind` (PNG, SVG or JSON) into `out/` under the working
-    /// directory through `bake fracture` itself (the same writers, so the files are exactly what
-    /// the command writes), on a background thread.
+    /// Writes the current pattern, every crack tree of it, as `kind` (PNG, SVG or JSON) into
+    /// `out/` under the working directory with the bake crate's pattern writers (the ones
+    /// `bake fracture` uses, so the files are what the command writes), on a background thread.
     fn export_pattern(&mut self, kind: &str) -> Result<String, String> {
-        let s = &self.settings.pattern;
+        let s = self.settings.pattern.clone();
         if self.fracture.pattern.is_none() {
             return Err("no pattern to export yet".into());
         }
-        if s.origins.len() > 1 {
-            return Err("export writes one crack tree: `bake fracture --origin` takes a single origin; clear the extra origins".into());
-        }
-        let ext = kind.to_ascii_lowercase();
-        let path = self.export_dir.join(format!("pattern.{ext}"));
-        let args = pattern::bake_fracture_args(s, &ext, &path);
+        let format = pattern::ExportFormat::from_name(kind)
+            .ok_or_else(|| format!("unknown export format {kind}: expected PNG, SVG or JSON"))?;
+        let path = self
+            .export_dir
+            .join(format!("pattern.{}", format.extension()));
         let (send, recv) = std::sync::mpsc::channel();
         let ctx = self.ctx.clone();
         std::thread::spawn(move || {
             let result =
-                pattern::run_bake_fracture(&args).map(|()| format!("wrote {}", path.display()));
+                pattern::export(&s, format, &path).map(|()| format!("wrote {}", path.display()));
             let _ = send.send(result);
             if let Some(ctx) = ctx {
                 ctx.request_repaint();

@@ -211,70 +211,77 @@ impl PatternView {
     }
 }
 
-/// The `bake fracture` command line that grows the pattern of `settings` (single origin) and
-/// writes it as `kind` (`png`, `svg` or `json`) to `path`.
-pub fn bake_fracture_args(
-    settings: &PatternSettings,
-    kind: &str,
-    path: &std::path::Path,
-) -> Vec<std::ffi::OsString> {
-    let s = settings;
-    let mut args: Vec<std::ffi::OsString> = ["bake", "fracture"].map(Into::into).to_vec();
-    let mut push = |k: &str, v: String| {
-        args.push(k.into());
-        args.push(v.into());
-    };
-    push("--width", s.width.to_string());
-    push("--height", s.height.to_string());
-    push("--grid", s.grid_resolution.to_string());
-    push("--crack-length", s.crack_length.to_string());
-    push("--branch-angle", s.branch_angle_deg.to_string());
-    push("--angle-variation", s.angle_variation_deg.to_string());
-    push("--wiggle-prob", s.wiggle_probability.to_string());
-    push("--wiggle-angle", s.wiggle_angle_deg.to_string());
-    push(
-        "--fork",
-        if s.random_fork { "random" } else { "fifo" }.into(),
-    );
-    push("--seed", s.seed.to_string());
-    if let Some([x, y]) = s.origins.first() {
-        push("--origin", format!("{x},{y}"));
-    }
-    args.push(format!("--{kind}").into());
-    args.push(path.as_os_str().to_owned());
-    args
+/// The file formats of [`export`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExportFormat {
+    /// The drawing as PNG.
+    Png,
+    /// The drawing as SVG.
+    Svg,
+    /// The pattern as JSON (the schema of `bake fracture --json`).
+    Json,
 }
 
-/// Runs `bake fracture` with `args` (as from [`bake_fracture_args`]), creating the output
-/// directory first.
-///
-/// # Errors
-/// The command's one-line message.
-pub fn run_bake_fracture(args: &[std::ffi::OsString]) -> Result<(), String> {
-    use clap::Parser as _;
-    if let Some(dir) = args
-        .last()
-        .map(std::path::Path::new)
-        .and_then(std::path::Path::parent)
-    {
-        if !dir.as_os_str().is_empty() {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| format!("{}: cannot create the directory: {e}", dir.display()))?;
+impl ExportFormat {
+    /// `png`, `svg` or `json`, in any case.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name.to_ascii_lowercase().as_str() {
+            "png" => Some(Self::Png),
+            "svg" => Some(Self::Svg),
+            "json" => Some(Self::Json),
+            _ => None,
         }
     }
-    let cli = crate::cli::Cli::try_parse_from(args).map_err(|e| {
-        e.to_string()
-            .lines()
-            .next()
-            .unwrap_or("bad arguments")
-            .to_string()
-    })?;
-    match cli.command {
-        Some(crate::cli::Command::Fracture(a)) => a
-            .run(&mut std::io::sink())
-            .map_err(|e| format!("bake fracture: {e}")),
-        _ => Err("bake fracture: unexpected command".into()),
+
+    /// The file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Self::Png => "png",
+            Self::Svg => "svg",
+            Self::Json => "json",
+        }
     }
+}
+
+/// Grows the pattern of `settings` (every origin) and writes it as `format` to `path`
+/// atomically with the bake crate's writers, creating the directory first. The bytes are those
+/// `bake fracture` writes for the same parameters.
+///
+/// # Errors
+/// A one-line message: a bad parameter, a triangulation failure, a file that cannot be
+/// written.
+pub fn export(
+    settings: &PatternSettings,
+    format: ExportFormat,
+    path: &std::path::Path,
+) -> Result<(), String> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("{}: cannot create the directory: {e}", dir.display()))?;
+    }
+    let outline = Outline::rectangle(settings.width, settings.height)
+        .map_err(|e| format!("pane outline: {e}"))?;
+    let mut engine = fracture::Fracturer::new();
+    let pattern = engine
+        .grow(&outline, &settings.params())
+        .map_err(|e| e.to_string())?;
+    let fragments = engine.fragments(&pattern);
+    let mut triangulator = fracture::triangulate::Triangulator::new();
+    let mut triangles = Vec::with_capacity(fragments.len());
+    for f in &fragments {
+        let mut t = Vec::new();
+        triangulator
+            .triangulate_into(&f.polygon, &mut t)
+            .map_err(|e| format!("triangulation failed: {e}"))?;
+        triangles.push(t);
+    }
+    let drawing = bake::pattern::PatternDrawing::new(&pattern, &fragments, &triangles);
+    let bytes = match format {
+        ExportFormat::Png => drawing.png().map_err(|e| e.to_string())?,
+        ExportFormat::Svg => drawing.svg().into_bytes(),
+        ExportFormat::Json => drawing.json().into_bytes(),
+    };
+    bake::mesh_io::write_atomic(path, &bytes).map_err(|e| e.to_string())
 }
 
 /// A triangle fan over `n` polygon vertices: the fallback if triangulation fails.

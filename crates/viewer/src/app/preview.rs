@@ -6,9 +6,9 @@ use std::path::Path;
 
 use glam::{DQuat, DVec3, EulerRot};
 
-use crate::glb::{self, AlphaMode, Document, Material, Mesh, Node, Primitive, Vertex};
-use crate::mesh_io;
-use crate::scene::{LoadedScene, ShapeSpec};
+use bake::glb::{self, AlphaMode, Document, Material, Mesh, Node, Primitive, Vertex};
+use bake::mesh_io;
+use bake::scene::{LoadedScene, ShapeSpec};
 
 /// The colour and look of a named scene material.
 pub fn material(name: &str) -> Material {
@@ -75,7 +75,7 @@ pub fn box_mesh(name: &str, size: [f64; 3]) -> Mesh {
 }
 
 fn gltf_mesh(name: &str, path: &Path, scale: f64) -> Result<Mesh, String> {
-    let tri = mesh_io::load_gltf(path, scale)?;
+    let tri = mesh_io::load_gltf(path, scale).map_err(|e| e.to_string())?;
     let mut m = Mesh {
         name: name.into(),
         ..Default::default()
@@ -367,7 +367,7 @@ mod tests {
 
     #[test]
     fn every_built_in_scene_has_a_preview() {
-        for (name, _) in crate::scene::BUILT_IN {
+        for (name, _) in bake::scene::BUILT_IN {
             let s = LoadedScene::open(name).unwrap();
             let doc = scene_document(&s).unwrap();
             doc.validate().unwrap();

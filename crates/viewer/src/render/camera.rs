@@ -2,33 +2,7 @@
 
 use glam::{Mat4, Vec3};
 
-/// The preset views of the paper's Figs 13 and 14.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-pub enum View {
-    /// From the charge's side, looking along −Z at the window (Fig 13).
-    #[default]
-    Front,
-    /// From +X, looking along −X: fragments fly left to right across the picture (Fig 14).
-    Side,
-    /// From behind the window (−Z, inside the room), looking back at it and the charge:
-    /// fragments fly towards the camera.
-    Back,
-    /// Three-quarter view from above.
-    Perspective,
-}
-
-impl View {
-    /// Parses `front`, `side`, `back` or `perspective`.
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name {
-            "front" => Some(Self::Front),
-            "side" => Some(Self::Side),
-            "back" => Some(Self::Back),
-            "perspective" | "3/4" => Some(Self::Perspective),
-            _ => None,
-        }
-    }
-}
+pub use bake::sheet::View;
 
 /// An orbit camera: a target point, yaw and pitch (radians) and a distance (m).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

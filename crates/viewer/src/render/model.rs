@@ -14,7 +14,7 @@
 
 use glam::{Quat, Vec3};
 
-use crate::glb;
+use bake::glb;
 
 /// How a material is shaded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

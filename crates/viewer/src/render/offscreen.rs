@@ -13,7 +13,7 @@ use image::RgbaImage;
 use super::{
     GpuScene, NodeGpu, OrbitCamera, RenderError, RenderTarget, SceneModel, SceneRenderer, View,
 };
-use crate::glb;
+use bake::glb;
 
 /// A headless device with the scene renderer.
 #[derive(Debug)]
@@ -244,4 +244,22 @@ pub fn render_contact_sheet(
         );
     }
     Ok(sheet)
+}
+
+/// The contact-sheet renderer of `bake-gpu --frames`: [`render_contact_sheet`] behind the
+/// bake crate's [`SheetRenderer`](bake::sheet::SheetRenderer) hook.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ContactSheets;
+
+impl bake::sheet::SheetRenderer for ContactSheets {
+    fn render(&self, request: &bake::sheet::SheetRequest<'_>) -> Result<RgbaImage, String> {
+        render_contact_sheet(
+            request.document,
+            request.charges,
+            request.frames,
+            request.view,
+            request.tile,
+        )
+        .map_err(|e| e.to_string())
+    }
 }

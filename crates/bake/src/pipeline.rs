@@ -1,0 +1,690 @@
+//! The scene bake: a scene → fractured panes → the blast simulation → sampled poses → glTF.
+//!
+//! [`simulate`] runs a [`LoadedScene`] into a [`Baked`] animation (body meshes and sampled
+//! poses); [`Baked::to_document`] turns it into a glTF [`Document`]; [`bake`] does both and
+//! writes the files the `bake` command writes. The viewer uses the same functions.
+//!
+//! # What happens, in order
+//!
+//! 1. Every object (arrays expanded) becomes a closed mesh in its own frame: a box, a pane, or
+//!    the triangles of a glTF file. A charge inside an object is refused.
+//! 2. Each pane with a fracture mode is cracked (see [`crate::shards`]): the
+//!    coupled mode asks the fracture crate for the crack length that the peak pressure on the
+//!    pane gives, starting the cracks at the point of the pane nearest the charge; the manual
+//!    mode uses the scene's parameters. Every fragment becomes an extruded shard, a rigid body
+//!    of its own with the fracture crate's exact mass properties.
+//! 3. The bodies go into a [`World`]; fixed objects (walls, frames) take no load and do not move,
+//!    but they cast blast shadows. The world is stepped at the loading time step until every
+//!    body has finished loading, then at the ballistic time step, and every body's pose is
+//!    sampled at the output frame rate.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use blast_core::body::Pose;
+use blast_core::curves::{Burst, Charge};
+use blast_core::explosive::Explosive;
+use blast_core::loading::BodyShape;
+use blast_core::mesh::{MassProperties, Mesh};
+use blast_core::panel::PanelGranularity;
+use blast_core::sim::{SimParams, World};
+use glam::{DQuat, DVec3, EulerRot};
+
+use crate::error::BakeError;
+use crate::glb::{self, AlphaMode, Document, Material};
+use crate::mesh_io;
+use crate::scene::{BurstSpec, ExplosiveSpec, LoadedScene, ObjectSpec, ShapeSpec};
+use crate::shards::{PaneJob, PaneReport, fracture_pane};
+
+/// Settings of [`simulate`] that override the scene's own.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overrides {
+    /// Crack-pattern seed.
+    pub seed: Option<u64>,
+    /// Animation samples per second.
+    pub fps: Option<f64>,
+    /// Animation length, s.
+    pub duration: Option<f64>,
+}
+
+/// The materials the bake knows: name, density (kg/m³), linear RGBA colour, roughness.
+const MATERIALS: &[(&str, f64, [f32; 4], f32)] = &[
+    ("glass", 2500.0, [0.85, 0.93, 0.95, 0.25], 0.05),
+    ("brick", 1900.0, [0.55, 0.22, 0.14, 1.0], 0.9),
+    ("concrete", 2400.0, [0.6, 0.6, 0.58, 1.0], 0.95),
+    ("frame", 600.0, [0.45, 0.3, 0.18, 1.0], 0.7),
+    ("wood", 600.0, [0.5, 0.35, 0.2, 1.0], 0.7),
+    ("steel", 7850.0, [0.6, 0.62, 0.65, 1.0], 0.35),
+];
+
+/// Index of the shard-side ("interior") material in [`Baked::materials`].
+const INTERIOR: usize = MATERIALS.len();
+
+fn material_index(name: &str) -> Option<usize> {
+    MATERIALS.iter().position(|m| m.0 == name)
+}
+
+fn materials() -> Vec<Material> {
+    let mut out: Vec<Material> = MATERIALS
+        .iter()
+        .map(|&(name, _, color, roughness)| {
+            let glass = name == "glass";
+            Material {
+                name: name.into(),
+                base_color: color,
+                metallic: if name == "steel" { 1.0 } else { 0.0 },
+                roughness,
+                alpha_mode: if glass {
+                    AlphaMode::Blend
+                } else {
+                    AlphaMode::Opaque
+                },
+                transmission: glass.then_some(1.0),
+                double_sided: glass,
+            }
+        })
+        .collect();
+    out.push(Material {
+        name: "glass-interior".into(),
+        base_color: [0.55, 0.75, 0.7, 0.85],
+        metallic: 0.0,
+        roughness: 0.3,
+        alpha_mode: AlphaMode::Blend,
+        transmission: None,
+        double_sided: false,
+    });
+    out
+}
+
+/// One body of a baked animation.
+#[derive(Clone, Debug)]
+pub struct BakedBody {
+    /// Node name.
+    pub name: String,
+    /// Index into [`Baked::meshes`].
+    pub mesh: usize,
+    /// True for fixed objects (they never move).
+    pub fixed: bool,
+    /// True for a fracture shard.
+    pub fragment: bool,
+    /// Pose at each sample time.
+    pub poses: Vec<Pose>,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Area of the largest face (a shard's front), m².
+    pub front_area: f64,
+    /// Time the body finished loading, s (`None` if never loaded).
+    pub loading_finished: Option<f64>,
+    /// Speed when loading finished (or at the end), m/s.
+    pub speed_after_loading: f64,
+    /// Index of the body in [`Baked::world`] (`None` for fixed objects).
+    pub world_index: Option<usize>,
+}
+
+/// Seconds spent in each phase.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Reading the scene and building meshes.
+    pub setup: f64,
+    /// Crack growth, fragments, triangulation, shards.
+    pub fracture: f64,
+    /// The blast simulation and sampling.
+    pub simulate: f64,
+    /// Building and writing the output files.
+    pub write: f64,
+}
+
+/// A baked animation, ready to write or to play back.
+#[derive(Debug)]
+pub struct Baked {
+    /// The scene it came from.
+    pub scene: LoadedScene,
+    /// Sample times, s.
+    pub times: Vec<f64>,
+    /// Bodies, in node order.
+    pub bodies: Vec<BakedBody>,
+    /// Render meshes (shared between identical bodies).
+    pub meshes: Vec<glb::Mesh>,
+    /// Materials referenced by the meshes.
+    pub materials: Vec<Material>,
+    /// Panes that were considered for fracture.
+    pub panes: Vec<PaneReport>,
+    /// The simulation at its end (for per-panel pulses and curves).
+    pub world: World,
+    /// Phase times.
+    pub timings: Timings,
+}
+
+/// An object after expansion of arrays, in world coordinates.
+struct Instance<'a> {
+    name: String,
+    spec: &'a ObjectSpec,
+    pose: Pose,
+    /// For copies of an array: half the smaller side of the whole array, m, used as the
+    /// clearing size S of every copy (a wall clears round its own edges, not round each brick).
+    front_half_size: Option<f64>,
+}
+
+fn expand(scene: &LoadedScene) -> Vec<Instance<'_>> {
+    let mut out = Vec::new();
+    for o in &scene.scene.objects {
+        let [rx, ry, rz] = o.rotation_deg.map(f64::to_radians);
+        let rotation = DQuat::from_euler(EulerRot::ZYX, rz, ry, rx);
+        let origin = DVec3::from_array(o.position);
+        match &o.array {
+            None => out.push(Instance {
+                name: o.name.clone(),
+                spec: o,
+                pose: Pose::new(origin, rotation),
+                front_half_size: None,
+            }),
+            Some(a) => {
+                let extent = (f64::from(a.count[0]) * a.spacing[0])
+                    .min(f64::from(a.count[1]) * a.spacing[1]);
+                for row in 0..a.count[1] {
+                    let shifted = a.running_bond && row % 2 == 1;
+                    let columns = if shifted {
+                        a.count[0].saturating_sub(1).max(1)
+                    } else {
+                        a.count[0]
+                    };
+                    for col in 0..columns {
+                        let dx = a.spacing[0] * (f64::from(col) + if shifted { 0.5 } else { 0.0 });
+                        let offset = rotation * DVec3::new(dx, a.spacing[1] * f64::from(row), 0.0);
+                        out.push(Instance {
+                            name: format!("{}-{row}-{col}", o.name),
+                            spec: o,
+                            pose: Pose::new(origin + offset, rotation),
+                            front_half_size: Some(0.5 * extent),
+                        });
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+fn charge_of(scene: &LoadedScene) -> Result<Charge, BakeError> {
+    let c = &scene.scene.charges[0];
+    let explosive = match &c.explosive {
+        ExplosiveSpec::Factor(f) => Explosive::Custom(*f),
+        ExplosiveSpec::Name(n) => match n.to_ascii_lowercase().as_str() {
+            "tnt" => Explosive::Tnt,
+            "c4" | "c-4" => Explosive::C4,
+            "comp-b" | "composition-b" => Explosive::CompositionB,
+            "petn" => Explosive::Petn,
+            "pentolite" => Explosive::Pentolite,
+            "h6" | "h-6" => Explosive::H6,
+            "tritonal" => Explosive::Tritonal,
+            "anfo" => Explosive::Anfo,
+            other => {
+                return Err(BakeError::UnknownExplosive {
+                    scene: scene.source.clone(),
+                    index: 0,
+                    name: other.into(),
+                });
+            }
+        },
+    };
+    let burst = match c.burst {
+        BurstSpec::FreeAir => Burst::FreeAir,
+        BurstSpec::Surface => Burst::Surface,
+    };
+    let w = explosive
+        .validate()
+        .map_err(|e| BakeError::blast(&scene.source, "charges[0]", e))?
+        .tnt_equivalent_mass(c.mass);
+    Charge::new(DVec3::from_array(c.position), w, burst)
+        .map_err(|e| BakeError::blast(&scene.source, "charges[0]", e))
+}
+
+/// The object's closed mesh in its own frame.
+fn object_mesh(scene: &LoadedScene, spec: &ObjectSpec) -> Result<Mesh, BakeError> {
+    let named = |e| BakeError::blast(&scene.source, format!("object '{}'", spec.name), e);
+    match &spec.shape {
+        ShapeSpec::Box { size } => Mesh::cuboid(DVec3::from_array(*size)).map_err(named),
+        ShapeSpec::Pane {
+            width,
+            height,
+            thickness,
+        } => Mesh::pane(*width, *height, *thickness).map_err(named),
+        ShapeSpec::Gltf { path, scale } => {
+            let full: PathBuf = if path.is_absolute() {
+                path.clone()
+            } else {
+                scene.base_dir.join(path)
+            };
+            let tri = mesh_io::load_gltf(&full, *scale)?;
+            Mesh::new(tri.positions, tri.triangles).map_err(|e| BakeError::MeshFile {
+                path: full.clone(),
+                problem: format!("{e} (the bake needs a closed, outward-facing triangle mesh)"),
+            })
+        }
+    }
+}
+
+/// Whether world point `p` is inside the closed mesh (ray parity along a skewed direction, so
+/// that the ray misses edges and vertices of axis-aligned meshes).
+fn contains(mesh: &Mesh, pose: &Pose, p: DVec3) -> bool {
+    let local = pose.inverse_transform_point(p);
+    let (lo, hi) = mesh.aabb();
+    if local.cmplt(lo).any() || local.cmpgt(hi).any() {
+        return false;
+    }
+    let dir = DVec3::new(1.0, 0.000_123_7, 0.000_271_3).normalize();
+    let mut crossings = 0;
+    for i in 0..mesh.triangles().len() {
+        let [a, b, c] = mesh.corners(i);
+        // Möller–Trumbore.
+        let e1 = b - a;
+        let e2 = c - a;
+        let h = dir.cross(e2);
+        let det = e1.dot(h);
+        if det.abs() < 1e-15 {
+            continue;
+        }
+        let s = local - a;
+        let u = s.dot(h) / det;
+        if !(0.0..=1.0).contains(&u) {
+            continue;
+        }
+        let q = s.cross(e1);
+        let v = dir.dot(q) / det;
+        if v < 0.0 || u + v > 1.0 {
+            continue;
+        }
+        if e2.dot(q) / det > 0.0 {
+            crossings += 1;
+        }
+    }
+    crossings % 2 == 1
+}
+
+/// A flat-shaded render mesh of a closed mesh: one vertex per triangle corner, face normals,
+/// UVs projected on the face's dominant plane.
+fn flat_render_mesh(name: &str, mesh: &Mesh, material: usize) -> glb::Mesh {
+    let mut vertices = Vec::with_capacity(mesh.triangles().len() * 3);
+    let mut indices = Vec::with_capacity(mesh.triangles().len() * 3);
+    for i in 0..mesh.triangles().len() {
+        let c = mesh.corners(i);
+        let n = (c[1] - c[0]).cross(c[2] - c[0]).normalize_or_zero();
+        let axis = n.abs().max_position();
+        for p in c {
+            let uv = match axis {
+                0 => [p.z, p.y],
+                1 => [p.x, p.z],
+                _ => [p.x, p.y],
+            };
+            indices.push(vertices.len() as u32);
+            vertices.push(glb::Vertex {
+                position: p.as_vec3().to_array(),
+                normal: n.as_vec3().to_array(),
+                uv: [uv[0] as f32, uv[1] as f32],
+            });
+        }
+    }
+    glb::Mesh {
+        name: name.into(),
+        vertices,
+        primitives: vec![glb::Primitive { indices, material }],
+    }
+}
+
+/// Runs `scene` into a baked animation.
+///
+/// # Errors
+/// A [`BakeError`] naming the scene file or mesh file and the problem; nothing is written.
+pub fn simulate(
+    scene: &LoadedScene,
+    overrides: &Overrides,
+    mut progress: impl FnMut(f64),
+) -> Result<Baked, BakeError> {
+    let t0 = Instant::now();
+    let mut timings = Timings::default();
+    let sim_spec = &scene.scene.simulation;
+    let fps = overrides.fps.unwrap_or(scene.scene.output.fps);
+    let duration = overrides.duration.unwrap_or(sim_spec.duration);
+    let seed = overrides.seed.unwrap_or(sim_spec.seed);
+    if !(fps.is_finite() && (1.0..=1000.0).contains(&fps)) {
+        return Err(BakeError::argument("fps", fps, "a number in [1, 1000]"));
+    }
+    if !(duration.is_finite() && duration > 0.0 && duration <= 60.0) {
+        return Err(BakeError::argument(
+            "duration",
+            duration,
+            "a number of seconds in (0, 60]",
+        ));
+    }
+    if scene.scene.charges.len() > 1 {
+        return Err(BakeError::TooManyCharges {
+            scene: scene.source.clone(),
+            count: scene.scene.charges.len(),
+        });
+    }
+    let charge = charge_of(scene)?;
+    let mut params = SimParams::DEFAULT;
+    params.gravity = DVec3::from_array(sim_spec.gravity);
+    params.air_density = sim_spec.air_density;
+    params.damping = sim_spec.damping;
+    params.loading.occlusion = sim_spec.occlusion;
+    let mut world =
+        World::new(charge, params).map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
+
+    let materials = materials();
+    let mut meshes: Vec<glb::Mesh> = Vec::new();
+    let mut mesh_keys: Vec<String> = Vec::new();
+    let mut bodies: Vec<BakedBody> = Vec::new();
+    let mut panes = Vec::new();
+
+    let instances = expand(scene);
+    for inst in &instances {
+        let spec = inst.spec;
+        let mesh = object_mesh(scene, spec)?;
+        if contains(&mesh, &inst.pose, charge.position) {
+            return Err(BakeError::ChargeInside {
+                scene: scene.source.clone(),
+                position: charge.position.to_array(),
+                object: inst.name.clone(),
+            });
+        }
+        let is_pane = matches!(spec.shape, ShapeSpec::Pane { .. });
+        let material_name = spec.material.clone().unwrap_or_else(|| {
+            if is_pane {
+                "glass".into()
+            } else {
+                "concrete".into()
+            }
+        });
+        let material =
+            material_index(&material_name).ok_or_else(|| BakeError::UnknownMaterial {
+                scene: scene.source.clone(),
+                object: inst.name.clone(),
+                material: material_name.clone(),
+                known: MATERIALS.iter().map(|m| m.0).collect::<Vec<_>>().join(", "),
+            })?;
+        let density = spec.density.unwrap_or(MATERIALS[material].1);
+
+        if is_pane && !spec.fixed {
+            let tf = Instant::now();
+            let (report, shards) = fracture_pane(&PaneJob {
+                scene,
+                name: inst.name.as_str(),
+                spec,
+                pose: &inst.pose,
+                charge: &charge,
+                seed,
+                density,
+                material,
+                interior: INTERIOR,
+            })?;
+            timings.fracture += tf.elapsed().as_secs_f64();
+            panes.push(report);
+            if let Some(shards) = shards {
+                for (k, shard) in shards.into_iter().enumerate() {
+                    let id = world
+                        .add_body_with_mass(
+                            &shard.mesh,
+                            shard.mass,
+                            PanelGranularity::MERGE_COPLANAR,
+                            shard.pose,
+                        )
+                        .map_err(|e| {
+                            BakeError::blast(
+                                &scene.source,
+                                format!("object '{}' shard {k}", inst.name),
+                                e,
+                            )
+                        })?;
+                    meshes.push(shard.render);
+                    mesh_keys.push(String::new());
+                    bodies.push(BakedBody {
+                        name: format!("{}-shard-{k}", inst.name),
+                        mesh: meshes.len() - 1,
+                        fixed: false,
+                        fragment: true,
+                        poses: Vec::new(),
+                        mass: shard.mass.mass,
+                        front_area: shard.front_area,
+                        loading_finished: None,
+                        speed_after_loading: 0.0,
+                        world_index: Some(id),
+                    });
+                }
+                continue;
+            }
+        }
+
+        // Whole objects share a render mesh when their shape and material are the same.
+        let key = format!("{:?}|{material}", spec.shape);
+        let mesh_index = match mesh_keys.iter().position(|k| *k == key) {
+            Some(i) => i,
+            None => {
+                meshes.push(flat_render_mesh(&spec.name, &mesh, material));
+                mesh_keys.push(key);
+                meshes.len() - 1
+            }
+        };
+        let mass = MassProperties::from_mesh(&mesh, density)
+            .map_err(|e| BakeError::blast(&scene.source, format!("object '{}'", inst.name), e))?;
+        let granularity = if is_pane {
+            PanelGranularity::MERGE_COPLANAR
+        } else {
+            PanelGranularity::Subdivide {
+                max_area: subdivision_area(&mesh),
+            }
+        };
+        let id = if spec.fixed {
+            world.add_fixed_body(&mesh, inst.pose)
+        } else {
+            BodyShape::from_mesh(&mesh, mass.center_of_mass, granularity).and_then(|mut shape| {
+                shape.front_half_size = inst.front_half_size;
+                world.add_body_from_parts(mass, shape, inst.pose)
+            })
+        };
+        let id =
+            id.map_err(|e| BakeError::blast(&scene.source, format!("object '{}'", inst.name), e))?;
+        bodies.push(BakedBody {
+            name: inst.name.clone(),
+            mesh: mesh_index,
+            fixed: spec.fixed,
+            fragment: false,
+            poses: Vec::new(),
+            mass: mass.mass,
+            front_area: 0.0,
+            loading_finished: None,
+            speed_after_loading: 0.0,
+            world_index: Some(id),
+        });
+    }
+
+    // Simulate and sample.
+    // Reading the scene, building meshes and bodies; the fracture step is timed on its own.
+    timings.setup = t0.elapsed().as_secs_f64() - timings.fracture;
+    let ts = Instant::now();
+    let frames = (duration * fps).round().max(1.0) as usize;
+    let times: Vec<f64> = (0..=frames).map(|k| k as f64 / fps).collect();
+    let mut loaded_seen = vec![false; bodies.len()];
+    for (k, &t) in times.iter().enumerate() {
+        while world.time() < t - 1e-12 {
+            let dt = if world.all_loaded() {
+                sim_spec.ballistic_dt
+            } else {
+                sim_spec.dt
+            };
+            let dt = dt.min(t - world.time()).max(1e-9);
+            world
+                .step(dt)
+                .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
+            for (b, seen) in bodies.iter_mut().zip(loaded_seen.iter_mut()) {
+                if *seen {
+                    continue;
+                }
+                if let Some(id) = b.world_index {
+                    if let Ok(Some(at)) = world.loading_finished_at(id) {
+                        *seen = true;
+                        b.loading_finished = Some(at);
+                        b.speed_after_loading = world
+                            .body(id)
+                            .map(|r| r.linear_velocity().length())
+                            .unwrap_or(0.0);
+                    }
+                }
+            }
+        }
+        for b in &mut bodies {
+            let pose = b
+                .world_index
+                .and_then(|id| world.body(id).ok())
+                .map(|r| r.pose())
+                .unwrap_or_default();
+            b.poses.push(pose);
+        }
+        progress((k + 1) as f64 / times.len() as f64);
+    }
+    timings.simulate = ts.elapsed().as_secs_f64();
+    Ok(Baked {
+        scene: scene.clone(),
+        times,
+        bodies,
+        meshes,
+        materials,
+        panes,
+        world,
+        timings,
+    })
+}
+
+/// Panel size for a whole (unfractured) object: a few panels across its smallest face, so that
+/// off-centre loading gives it spin.
+fn subdivision_area(mesh: &Mesh) -> f64 {
+    let (lo, hi) = mesh.aabb();
+    let s = hi - lo;
+    let mut sorted = s.to_array();
+    sorted.sort_by(f64::total_cmp);
+    (sorted[0] * sorted[1] / 4.0).max(1e-8)
+}
+
+impl Baked {
+    /// The glTF document: one node per body, one animation.
+    pub fn to_document(&self) -> Document {
+        let nodes = self
+            .bodies
+            .iter()
+            .map(|b| {
+                let p = b.poses.first().copied().unwrap_or_default();
+                glb::Node {
+                    name: b.name.clone(),
+                    mesh: Some(b.mesh),
+                    translation: p.position.as_vec3().to_array(),
+                    rotation: p.rotation.as_quat().normalize().to_array(),
+                }
+            })
+            .collect();
+        let tracks = self
+            .bodies
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| !b.fixed)
+            .map(|(i, b)| glb::Track {
+                node: i,
+                translations: b
+                    .poses
+                    .iter()
+                    .map(|p| p.position.as_vec3().to_array())
+                    .collect(),
+                rotations: b
+                    .poses
+                    .iter()
+                    .map(|p| p.rotation.as_quat().normalize().to_array())
+                    .collect(),
+            })
+            .collect();
+        let animations = vec![glb::Animation {
+            name: "blast".into(),
+            times: self.times.iter().map(|&t| t as f32).collect(),
+            tracks,
+        }];
+        Document {
+            meshes: self.meshes.clone(),
+            materials: self.materials.clone(),
+            nodes,
+            animations,
+        }
+    }
+
+    /// The fastest fragment (or moving body) after loading: (name, speed m/s).
+    pub fn fastest(&self) -> Option<(&str, f64)> {
+        self.bodies
+            .iter()
+            .filter(|b| !b.fixed)
+            .map(|b| (b.name.as_str(), b.speed_after_loading))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+}
+
+/// What [`bake`] wrote and measured.
+#[derive(Debug)]
+pub struct BakeReport {
+    /// Files written.
+    pub files: Vec<PathBuf>,
+    /// The bake.
+    pub baked: Baked,
+}
+
+/// Simulates `scene` and writes `<name>.glb` (and `<name>-pattern.png` when a pane fractured)
+/// into `out_dir`, creating it if needed. Every file is written atomically.
+///
+/// # Errors
+/// A [`BakeError`]; on error nothing is written.
+pub fn bake(
+    scene: &LoadedScene,
+    overrides: &Overrides,
+    out_dir: &Path,
+    progress: impl FnMut(f64),
+) -> Result<BakeReport, BakeError> {
+    let baked = simulate(scene, overrides, progress)?;
+    write(baked, out_dir, Vec::new())
+}
+
+/// Writes a simulated bake into `out_dir` (created if needed): `<name>.glb`, `<name>-pattern.png`
+/// when a pane fractured, and the `extra` files (name, bytes), all or none: every file is
+/// first written in full next to its destination, then renamed into place.
+///
+/// # Errors
+/// A [`BakeError`] naming the file that could not be written.
+pub fn write(
+    mut baked: Baked,
+    out_dir: &Path,
+    extra: Vec<(String, Vec<u8>)>,
+) -> Result<BakeReport, BakeError> {
+    let tw = Instant::now();
+    let scene = &baked.scene;
+    let glb_bytes = baked
+        .to_document()
+        .to_glb()
+        .map_err(|error| BakeError::Gltf {
+            scene: scene.source.clone(),
+            error,
+        })?;
+    std::fs::create_dir_all(out_dir).map_err(|e| BakeError::Write {
+        path: out_dir.to_path_buf(),
+        problem: format!("cannot create the output directory: {e}"),
+    })?;
+    let name = &scene.scene.name;
+    let mut outputs: Vec<(PathBuf, &[u8])> =
+        vec![(out_dir.join(format!("{name}.glb")), &glb_bytes)];
+    if scene.scene.output.pattern_png {
+        if let Some(png) = baked.panes.iter().find_map(|p| p.pattern_png.as_deref()) {
+            outputs.push((out_dir.join(format!("{name}-pattern.png")), png));
+        }
+    }
+    for (file, bytes) in &extra {
+        outputs.push((out_dir.join(file), bytes));
+    }
+    let staged: Vec<(&Path, &[u8])> = outputs.iter().map(|(p, b)| (p.as_path(), *b)).collect();
+    mesh_io::write_all_atomic(&staged)?;
+    let files = outputs.iter().map(|(p, _)| p.clone()).collect();
+    baked.timings.write = tw.elapsed().as_secs_f64();
+    Ok(BakeReport { files, baked })
+}

@@ -1,0 +1,661 @@
+//! Scene descriptions: the built-in scenes and user scene files (TOML).
+//!
+//! A scene is charges, objects and settings. Units are SI (metres, kilograms, seconds); angles in
+//! degrees where a field name ends in `_deg`. The world is Y-up, like glTF. Every table refuses
+//! fields it does not know (the error names the field); optional fields take the defaults
+//! documented on each field. See `assets/example-scene.toml` for a commented example.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+pub use crate::error::SceneError;
+
+/// A whole scene.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Name; output files are called `<name>.glb` and `<name>-pattern.png`. Default `"scene"`.
+    #[serde(default = "default_name")]
+    pub name: String,
+    /// One or more charges.
+    pub charges: Vec<ChargeSpec>,
+    /// The objects.
+    pub objects: Vec<ObjectSpec>,
+    /// Simulation settings.
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+    /// Output settings.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+fn default_name() -> String {
+    "scene".into()
+}
+
+/// An explosive charge.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ChargeSpec {
+    /// Centre of the charge, m.
+    pub position: [f64; 3],
+    /// Mass of explosive, kg (converted to TNT-equivalent mass by `explosive`).
+    pub mass: f64,
+    /// Explosive name: `tnt` (default), `c4`, `comp-b`, `petn`, `pentolite`, `h6`, `tritonal`,
+    /// `anfo`, or a number (a custom TNT-equivalence factor).
+    #[serde(default = "default_explosive")]
+    pub explosive: ExplosiveSpec,
+    /// `free-air` (spherical, default) or `surface` (hemispherical, on the ground).
+    #[serde(default)]
+    pub burst: BurstSpec,
+}
+
+fn default_explosive() -> ExplosiveSpec {
+    ExplosiveSpec::Name("tnt".into())
+}
+
+/// An explosive, by name or by TNT-equivalence factor.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum ExplosiveSpec {
+    /// A named explosive.
+    Name(String),
+    /// A custom TNT-equivalence factor.
+    Factor(f64),
+}
+
+/// Burst geometry.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum BurstSpec {
+    /// Spherical free-air burst.
+    #[default]
+    FreeAir,
+    /// Hemispherical surface burst.
+    Surface,
+}
+
+/// An object in the scene.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// Name, used for glTF node names.
+    pub name: String,
+    /// The geometry.
+    pub shape: ShapeSpec,
+    /// Position of the object's origin, m. Default `[0, 0, 0]`.
+    #[serde(default)]
+    pub position: [f64; 3],
+    /// Rotation as XYZ Euler angles in degrees (applied X, then Y, then Z). Default none.
+    #[serde(default)]
+    pub rotation_deg: [f64; 3],
+    /// Material: `glass`, `brick`, `concrete`, `wood`, `steel` or `frame`. Default `glass` for
+    /// panes, `concrete` otherwise.
+    #[serde(default)]
+    pub material: Option<String>,
+    /// Density, kg/m³. Default: the material's.
+    #[serde(default)]
+    pub density: Option<f64>,
+    /// A fixed object (a wall, a frame) does not move; it still casts blast shadows.
+    /// Default `false`.
+    #[serde(default, rename = "static")]
+    pub fixed: bool,
+    /// How a pane breaks. Only for `shape.kind = "pane"`; default `coupled` for panes.
+    #[serde(default)]
+    pub fracture: Option<FractureSpec>,
+    /// Repeat the object on a grid (bricks in a wall). Default: one copy.
+    #[serde(default)]
+    pub array: Option<ArraySpec>,
+}
+
+/// A grid of copies of an object in its XY plane: `count[0]` columns along x by `count[1]`
+/// rows along y, starting at the object's position. Copies are named `<name>-<row>-<column>`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ArraySpec {
+    /// Columns and rows, each 1 to 1000.
+    pub count: [u32; 2],
+    /// Centre-to-centre spacing along x and y, m.
+    pub spacing: [f64; 2],
+    /// Shift every other row by half a spacing and drop its last column (stretcher bond, as
+    /// bricks are laid). Default false.
+    #[serde(default)]
+    pub running_bond: bool,
+}
+
+/// Geometry of an object.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ShapeSpec {
+    /// A box centred on the object's origin.
+    Box {
+        /// Full extents along x, y, z, m.
+        size: [f64; 3],
+    },
+    /// A thin rectangular pane in the object's XY plane, centred on its origin, facing +Z.
+    Pane {
+        /// Width along x, m.
+        width: f64,
+        /// Height along y, m.
+        height: f64,
+        /// Thickness along z, m.
+        thickness: f64,
+    },
+    /// A closed triangle mesh from a `.gltf` or `.glb` file (every mesh primitive of the file,
+    /// with node transforms applied). A relative path is relative to the scene file.
+    Gltf {
+        /// The file.
+        path: PathBuf,
+        /// Uniform scale applied to the file's coordinates. Default 1.
+        #[serde(default = "one")]
+        scale: f64,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// How a pane fractures.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "mode", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum FractureSpec {
+    /// The pane stays whole and is pushed as one body.
+    None,
+    /// The blast pressure on the pane sets the crack length (Griffith coupling); the crack
+    /// origin is the point of the pane nearest the charge.
+    Coupled {
+        /// Branch angle between the two children of a fork, degrees. Default 35.
+        #[serde(default = "default_branch")]
+        branch_angle_deg: f64,
+        /// Angle variation, degrees. Default 20.
+        #[serde(default = "default_variation")]
+        angle_variation_deg: f64,
+        /// Wiggle probability, 0 to 1. Default 0.3.
+        #[serde(default = "default_wiggle_prob")]
+        wiggle_probability: f64,
+        /// Maximum wiggle angle, degrees. Default 20.
+        #[serde(default = "default_wiggle")]
+        wiggle_angle_deg: f64,
+        /// Pattern crack length per metre of Griffith flaw length (see the bake's coupling
+        /// docs). Default 5e5.
+        #[serde(default = "default_crack_scale")]
+        crack_scale: f64,
+    },
+    /// The animator's parameters (the paper's uncoupled mode of section 4).
+    Manual {
+        /// Crack length a_c, m.
+        crack_length: f64,
+        /// Branch angle between the two children of a fork, degrees. Default 35.
+        #[serde(default = "default_branch")]
+        branch_angle_deg: f64,
+        /// Angle variation, degrees. Default 20.
+        #[serde(default = "default_variation")]
+        angle_variation_deg: f64,
+        /// Wiggle probability, 0 to 1. Default 0.3.
+        #[serde(default = "default_wiggle_prob")]
+        wiggle_probability: f64,
+        /// Maximum wiggle angle, degrees. Default 20.
+        #[serde(default = "default_wiggle")]
+        wiggle_angle_deg: f64,
+        /// Crack origin in pane coordinates (m from the pane's lower-left corner). Default: the
+        /// point nearest the charge.
+        #[serde(default)]
+        origin: Option<[f64; 2]>,
+    },
+}
+
+fn default_crack_scale() -> f64 {
+    fracture::coupling::DEFAULT_CRACK_SCALE
+}
+fn default_branch() -> f64 {
+    35.0
+}
+fn default_variation() -> f64 {
+    20.0
+}
+fn default_wiggle_prob() -> f64 {
+    0.3
+}
+fn default_wiggle() -> f64 {
+    20.0
+}
+
+impl FractureSpec {
+    /// The pattern's angles and wiggle, `(branch_angle_deg, angle_variation_deg,
+    /// wiggle_probability, wiggle_angle_deg)`; `None` for [`FractureSpec::None`].
+    pub fn pattern_shape(&self) -> Option<(f64, f64, f64, f64)> {
+        match *self {
+            Self::None => None,
+            Self::Coupled {
+                branch_angle_deg,
+                angle_variation_deg,
+                wiggle_probability,
+                wiggle_angle_deg,
+                ..
+            }
+            | Self::Manual {
+                branch_angle_deg,
+                angle_variation_deg,
+                wiggle_probability,
+                wiggle_angle_deg,
+                ..
+            } => Some((
+                branch_angle_deg,
+                angle_variation_deg,
+                wiggle_probability,
+                wiggle_angle_deg,
+            )),
+        }
+    }
+
+    /// The coupled mode with every default: what a pane without a `fracture` table gets.
+    pub fn default_coupled() -> Self {
+        Self::Coupled {
+            branch_angle_deg: default_branch(),
+            angle_variation_deg: default_variation(),
+            wiggle_probability: default_wiggle_prob(),
+            wiggle_angle_deg: default_wiggle(),
+            crack_scale: default_crack_scale(),
+        }
+    }
+}
+
+/// Simulation settings.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimulationSpec {
+    /// Time step during the loading phase, s. Default 2e-5.
+    pub dt: f64,
+    /// Time step once every body is ballistic, s. Default 1e-3.
+    pub ballistic_dt: f64,
+    /// Animation length, s. Default 1.0.
+    pub duration: f64,
+    /// Gravity, m/s². Default `[0, -9.81, 0]`.
+    pub gravity: [f64; 3],
+    /// Air density, kg/m³. Default 1.225.
+    pub air_density: f64,
+    /// Air-resistance multiplier (the paper's over-damped demo uses 1000). Default 1.
+    pub damping: f64,
+    /// Blast shadows behind other objects. Default true.
+    pub occlusion: bool,
+    /// Random seed for the crack patterns. Default 1.
+    pub seed: u64,
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        Self {
+            dt: 2e-5,
+            ballistic_dt: 1e-3,
+            duration: 1.0,
+            gravity: [0.0, -9.81, 0.0],
+            air_density: 1.225,
+            damping: 1.0,
+            occlusion: true,
+            seed: 1,
+        }
+    }
+}
+
+/// Output settings.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSpec {
+    /// Animation samples per second. Default 60.
+    pub fps: f64,
+    /// Write `<name>-pattern.png` for the first fractured pane. Default true.
+    pub pattern_png: bool,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self {
+            fps: 60.0,
+            pattern_png: true,
+        }
+    }
+}
+
+/// The built-in scenes: name and one-line description.
+pub const BUILT_IN: &[(&str, &str)] = &[
+    (
+        "window",
+        "a glass pane in a frame in a wall, broken by the blast pressure it feels (default)",
+    ),
+    (
+        "window-manual",
+        "the same window with the animator's crack parameters (the paper's uncoupled mode)",
+    ),
+    (
+        "window-overdamped",
+        "the window with air resistance x1000 (the paper's Fig. 15)",
+    ),
+    (
+        "brick-wall",
+        "a wall of individual bricks blown apart, blast shadows on (the paper's Fig. 7)",
+    ),
+];
+
+/// The TOML text of a built-in scene.
+pub fn built_in_source(name: &str) -> Option<&'static str> {
+    match name {
+        "window" => Some(include_str!("../../../assets/scenes/window.toml")),
+        "window-manual" => Some(include_str!("../../../assets/scenes/window-manual.toml")),
+        "window-overdamped" => Some(include_str!(
+            "../../../assets/scenes/window-overdamped.toml"
+        )),
+        "brick-wall" => Some(include_str!("../../../assets/scenes/brick-wall.toml")),
+        _ => None,
+    }
+}
+
+/// A scene together with the directory relative paths in it are resolved against.
+#[derive(Clone, Debug)]
+pub struct LoadedScene {
+    /// The scene.
+    pub scene: Scene,
+    /// Directory for relative paths (the scene file's directory, or the working directory).
+    pub base_dir: PathBuf,
+    /// Where it came from, for messages.
+    pub source: String,
+}
+
+impl LoadedScene {
+    /// Parses scene TOML `text`; `source` names it in errors.
+    ///
+    /// # Errors
+    /// A [`SceneError`] naming `source` and the problem (unknown field, missing field, bad value).
+    pub fn from_toml(text: &str, source: &str, base_dir: &Path) -> Result<Self, SceneError> {
+        let scene: Scene = toml::from_str(text).map_err(|e| SceneError::Parse {
+            scene: source.into(),
+            message: one_line(&e.to_string()),
+        })?;
+        let loaded = Self {
+            scene,
+            base_dir: base_dir.to_path_buf(),
+            source: source.into(),
+        };
+        loaded.check()?;
+        Ok(loaded)
+    }
+
+    /// A built-in scene by name, or a scene file by path.
+    ///
+    /// # Errors
+    /// Unknown names, unreadable files and invalid contents, as a [`SceneError`].
+    pub fn open(name_or_path: &str) -> Result<Self, SceneError> {
+        if let Some(text) = built_in_source(name_or_path) {
+            return Self::from_toml(
+                text,
+                &format!("built-in scene '{name_or_path}'"),
+                Path::new("."),
+            );
+        }
+        let path = Path::new(name_or_path);
+        let looks_like_file = path.extension().is_some() || name_or_path.contains(['/', '\\']);
+        if !looks_like_file {
+            let names: Vec<&str> = BUILT_IN.iter().map(|(n, _)| *n).collect();
+            return Err(SceneError::Unknown {
+                name: name_or_path.into(),
+                known: names.join(", "),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(|error| SceneError::Read {
+            path: path.to_path_buf(),
+            error,
+        })?;
+        let base = path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."));
+        Self::from_toml(&text, &path.display().to_string(), &base)
+    }
+
+    fn fail<T>(&self, problem: String) -> Result<T, SceneError> {
+        Err(SceneError::Invalid {
+            scene: self.source.clone(),
+            problem,
+        })
+    }
+
+    /// Checks values serde cannot: ranges, finiteness, duplicate names.
+    fn check(&self) -> Result<(), SceneError> {
+        let s = &self.scene;
+        let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
+        if s.charges.is_empty() {
+            return self.fail("the scene needs at least one [[charges]] entry".into());
+        }
+        if s.objects.is_empty() {
+            return self.fail("the scene needs at least one [[objects]] entry".into());
+        }
+        for (i, c) in s.charges.iter().enumerate() {
+            if !finite3(&c.position) {
+                return self.fail(format!(
+                    "charges[{i}].position must be finite, got {:?}",
+                    c.position
+                ));
+            }
+            if !(c.mass.is_finite() && c.mass > 0.0) {
+                return self.fail(format!(
+                    "charges[{i}].mass must be a finite number > 0 kg, got {}",
+                    c.mass
+                ));
+            }
+            if let ExplosiveSpec::Factor(f) = c.explosive {
+                if !(f.is_finite() && f > 0.0) {
+                    return self.fail(format!(
+                        "charges[{i}].explosive factor must be > 0, got {f}"
+                    ));
+                }
+            }
+        }
+        let mut names = std::collections::BTreeSet::new();
+        for (i, o) in s.objects.iter().enumerate() {
+            let at = format!("objects[{i}] ('{}')", o.name);
+            if !names.insert(o.name.as_str()) {
+                return self.fail(format!("{at}: duplicate object name"));
+            }
+            if !finite3(&o.position) || !finite3(&o.rotation_deg) {
+                return self.fail(format!("{at}: position and rotation_deg must be finite"));
+            }
+            if let Some(d) = o.density {
+                if !(d.is_finite() && d > 0.0) {
+                    return self.fail(format!(
+                        "{at}: density must be a finite number > 0 kg/m^3, got {d}"
+                    ));
+                }
+            }
+            let positive = |what: &str, v: f64| -> Result<(), SceneError> {
+                if v.is_finite() && v > 0.0 {
+                    Ok(())
+                } else {
+                    self.fail(format!(
+                        "{at}: {what} must be a finite number > 0 m, got {v}"
+                    ))
+                }
+            };
+            match &o.shape {
+                ShapeSpec::Box { size } => {
+                    for v in size {
+                        positive("shape.size", *v)?;
+                    }
+                }
+                ShapeSpec::Pane {
+                    width,
+                    height,
+                    thickness,
+                } => {
+                    positive("shape.width", *width)?;
+                    positive("shape.height", *height)?;
+                    positive("shape.thickness", *thickness)?;
+                }
+                ShapeSpec::Gltf { scale, .. } => {
+                    if !(scale.is_finite() && *scale > 0.0) {
+                        return self.fail(format!("{at}: shape.scale must be > 0, got {scale}"));
+                    }
+                }
+            }
+            if let Some(a) = &o.array {
+                if a.count.iter().any(|&c| !(1..=1000).contains(&c)) {
+                    return self.fail(format!(
+                        "{at}: array.count entries must be in [1, 1000], got {:?}",
+                        a.count
+                    ));
+                }
+                if a.spacing.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+                    return self.fail(format!(
+                        "{at}: array.spacing entries must be finite numbers > 0 m, got {:?}",
+                        a.spacing
+                    ));
+                }
+            }
+            if o.fracture.is_some() && !matches!(o.shape, ShapeSpec::Pane { .. }) {
+                return self.fail(format!(
+                    "{at}: only panes can fracture (shape.kind = \"pane\")"
+                ));
+            }
+            if let Some(f) = &o.fracture {
+                match f {
+                    FractureSpec::Coupled { crack_scale, .. }
+                        if !(crack_scale.is_finite() && *crack_scale > 0.0) =>
+                    {
+                        return self.fail(format!("{at}: fracture.crack_scale must be a finite number > 0, got {crack_scale}"));
+                    }
+                    FractureSpec::Manual { crack_length, .. }
+                        if !(crack_length.is_finite() && *crack_length > 0.0) =>
+                    {
+                        return self.fail(format!("{at}: fracture.crack_length must be a finite number > 0 m, got {crack_length}"));
+                    }
+                    _ => {}
+                }
+                let (b, v, p, w) = f.pattern_shape().unwrap_or((35.0, 0.0, 0.0, 0.0));
+                if !(b.is_finite() && b > 0.0 && b < 180.0) {
+                    return self.fail(format!(
+                        "{at}: fracture.branch_angle_deg must be in (0, 180), got {b}"
+                    ));
+                }
+                let angle_ok = |x: f64| (0.0..=180.0).contains(&x);
+                if !angle_ok(v) || !angle_ok(w) {
+                    return self.fail(format!("{at}: fracture angle variation and wiggle angle must be in [0, 180] degrees"));
+                }
+                if !(p.is_finite() && (0.0..=1.0).contains(&p)) {
+                    return self.fail(format!(
+                        "{at}: fracture.wiggle_probability must be in [0, 1], got {p}"
+                    ));
+                }
+            }
+        }
+        let sim = &s.simulation;
+        for (what, v) in [
+            ("simulation.dt", sim.dt),
+            ("simulation.ballistic_dt", sim.ballistic_dt),
+            ("simulation.duration", sim.duration),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return self.fail(format!("{what} must be a finite number > 0 s, got {v}"));
+            }
+        }
+        if sim.dt > sim.ballistic_dt {
+            return self.fail(format!(
+                "simulation.dt ({}) must not exceed simulation.ballistic_dt ({})",
+                sim.dt, sim.ballistic_dt
+            ));
+        }
+        if !finite3(&sim.gravity) {
+            return self.fail("simulation.gravity must be finite".into());
+        }
+        if !(sim.air_density.is_finite() && sim.air_density >= 0.0) {
+            return self.fail(format!(
+                "simulation.air_density must be a finite number >= 0 kg/m^3, got {}",
+                sim.air_density
+            ));
+        }
+        if !(sim.damping.is_finite() && sim.damping >= 0.0) {
+            return self.fail(format!(
+                "simulation.damping must be a finite number >= 0, got {}",
+                sim.damping
+            ));
+        }
+        let fps = s.output.fps;
+        if !(fps.is_finite() && (1.0..=1000.0).contains(&fps)) {
+            return self.fail(format!("output.fps must be in [1, 1000], got {fps}"));
+        }
+        Ok(())
+    }
+}
+
+/// The first line of a (possibly multi-line) parser message, trimmed.
+fn one_line(text: &str) -> String {
+    let mut lines = text.lines().map(str::trim).filter(|l| {
+        !l.is_empty() && !l.starts_with('|') && !l.chars().all(|c| c == '^' || c == ' ')
+    });
+    let first = lines.next().unwrap_or("invalid scene").to_string();
+    // toml puts "TOML parse error at line L, column C" first and the reason after it.
+    match lines.find(|l| !l.chars().next().is_some_and(|c| c.is_ascii_digit())) {
+        Some(reason) if first.starts_with("TOML parse error") => format!(
+            "{}: {reason}",
+            first.trim_start_matches("TOML parse error at ")
+        ),
+        _ => first,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_built_in_scene_parses() {
+        for (name, _) in BUILT_IN {
+            LoadedScene::open(name).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+
+    #[test]
+    fn the_commented_example_parses() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../assets/example-scene.toml"
+        );
+        let s = LoadedScene::open(path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(s.scene.name, "shed-window");
+        assert_eq!(s.scene.objects.len(), 3);
+    }
+
+    #[test]
+    fn unknown_fields_are_named() {
+        let text = "[[charges]]\nposition=[0,0,0]\nmass=1\nfrobnicate=2\n[[objects]]\nname='a'\nshape={kind='box',size=[1,1,1]}\n";
+        let e = LoadedScene::from_toml(text, "x.toml", Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("x.toml") && e.contains("frobnicate"), "{e}");
+        assert!(!e.contains('\n'), "{e}");
+    }
+
+    #[test]
+    fn bad_values_are_refused() {
+        let base = "[[objects]]\nname='a'\nshape={kind='box',size=[1,1,1]}\n";
+        for (charge, needle) in [
+            ("position=[0,0,0]\nmass=0", "mass"),
+            ("position=[0,0,0]\nmass=-1", "mass"),
+            ("position=[0,0,0]\nmass=1\nburst='sideways'", "sideways"),
+        ] {
+            let text = format!("[[charges]]\n{charge}\n{base}");
+            let e = LoadedScene::from_toml(&text, "x.toml", Path::new("."))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(needle), "{e}");
+        }
+        let e = LoadedScene::open("no-such-scene").unwrap_err().to_string();
+        assert!(
+            e.contains("unknown scene") && e.contains("brick-wall"),
+            "{e}"
+        );
+        let e = LoadedScene::open("missing/file.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("missing/file.toml"), "{e}");
+    }
+}

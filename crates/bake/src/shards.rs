@@ -1,0 +1,261 @@
+//! The fracture step of the bake: a pane and a charge → shards as rigid bodies.
+//!
+//! The physics is the fracture crate's ([`fracture::coupling`]): the peak reflected pressure at
+//! the point of the pane nearest the charge gives the plate's peak bending stress; below the
+//! glass's breaking stress the pane holds, above it the Griffith length `a_c` times the scene's
+//! `crack_scale` is the pattern's crack length, and the cracks start at that nearest point. The
+//! manual mode takes the scene's crack length and origin instead. [`fracture::shatter`] then
+//! grows the pattern and turns every fragment into a shard with its prism mesh, render mesh
+//! and exact mass properties; this module places the shards in the scene and names them.
+
+use blast_core::body::Pose;
+use blast_core::curves::Charge;
+use blast_core::mesh::{MassProperties, Mesh};
+use fracture::coupling::{self, CouplingParams, Material as FractureMaterial, Pane};
+use fracture::shatter::{ShatterParams, shatter};
+use fracture::{FractureParams, Outline};
+use glam::DVec2;
+
+use crate::error::BakeError;
+use crate::glb;
+use crate::pattern::PatternDrawing;
+use crate::scene::{FractureSpec, LoadedScene, ObjectSpec, ShapeSpec};
+
+/// Occupancy-grid resolution the bake grows patterns on (cells on the longer side).
+pub const GRID: u32 = 2048;
+
+/// What the fracture step did to a pane.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PaneReport {
+    /// Object name.
+    pub name: String,
+    /// Peak pressure on the pane (reflected, at the point nearest the charge), Pa.
+    pub peak_pressure: f64,
+    /// Griffith critical crack length at the pane's peak bending stress, m (`None` if the pane
+    /// did not break or was cracked by hand).
+    pub griffith_crack_length: Option<f64>,
+    /// Crack length used, m (`None` if the pane did not break).
+    pub crack_length: Option<f64>,
+    /// Number of fragments (1 if whole).
+    pub fragments: usize,
+    /// The crack pattern as PNG bytes, if drawn.
+    pub pattern_png: Option<Vec<u8>>,
+}
+
+/// A fracture shard ready for the world.
+#[derive(Debug)]
+pub(crate) struct ShardBody {
+    /// Closed mesh in the shard's frame (origin at its centroid).
+    pub mesh: Mesh,
+    /// Exact mass properties in that frame.
+    pub mass: MassProperties,
+    /// World pose of the shard's frame.
+    pub pose: Pose,
+    /// Render mesh: caps with the pane's material, sides with the interior material.
+    pub render: glb::Mesh,
+    /// Area of the shard's front face, m².
+    pub front_area: f64,
+}
+
+/// One pane to fracture: where it is, what hits it, and how its shards are drawn.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PaneJob<'a> {
+    /// The scene, for messages.
+    pub scene: &'a LoadedScene,
+    /// The object's name (of the array copy).
+    pub name: &'a str,
+    /// The object.
+    pub spec: &'a ObjectSpec,
+    /// The pane's pose (its faces ±Z of its frame, centred).
+    pub pose: &'a Pose,
+    /// The charge.
+    pub charge: &'a Charge,
+    /// Pattern seed.
+    pub seed: u64,
+    /// Density of the glass, kg/m³.
+    pub density: f64,
+    /// Material index of the caps.
+    pub material: usize,
+    /// Material index of the broken sides.
+    pub interior: usize,
+}
+
+/// Cracks the pane of `job`. Returns the report and the shards, or no shards when the pane
+/// stays whole.
+pub(crate) fn fracture_pane(
+    job: &PaneJob<'_>,
+) -> Result<(PaneReport, Option<Vec<ShardBody>>), BakeError> {
+    let scene = &job.scene.source;
+    let name = job.name;
+    let blast = |e| BakeError::blast(scene, format!("object '{name}'"), e);
+    let broken = |error| BakeError::Fracture {
+        scene: scene.clone(),
+        object: name.into(),
+        error,
+    };
+    let ShapeSpec::Pane {
+        width,
+        height,
+        thickness,
+    } = job.spec.shape
+    else {
+        return Err(BakeError::Blast {
+            scene: scene.clone(),
+            at: format!("object '{name}'"),
+            error: blast_core::BlastError::invalid("shape", f64::NAN, "a pane"),
+        });
+    };
+    let fracture_spec = job
+        .spec
+        .fracture
+        .clone()
+        .unwrap_or_else(FractureSpec::default_coupled);
+    let mut report = PaneReport {
+        name: name.into(),
+        peak_pressure: 0.0,
+        griffith_crack_length: None,
+        crack_length: None,
+        fragments: 1,
+        pattern_png: None,
+    };
+    let Some((branch, variation, wiggle_p, wiggle)) = fracture_spec.pattern_shape() else {
+        let load =
+            coupling::pane_load(job.charge, job.pose, width, height, thickness).map_err(blast)?;
+        report.peak_pressure = load.peak_pressure;
+        return Ok((report, None));
+    };
+    let (crack_length, origin) = match fracture_spec {
+        FractureSpec::None => return Ok((report, None)),
+        FractureSpec::Coupled { crack_scale, .. } => {
+            let pane = Pane {
+                width,
+                height,
+                thickness,
+                material: FractureMaterial {
+                    density: job.density,
+                    ..FractureMaterial::GLASS
+                },
+            };
+            let coupling = CouplingParams {
+                crack_scale,
+                grid_resolution: GRID,
+            };
+            let response = pane
+                .respond_to_charge(job.charge, job.pose, &coupling)
+                .map_err(|error| BakeError::Coupling {
+                    scene: scene.clone(),
+                    object: name.into(),
+                    error,
+                })?;
+            report.peak_pressure = response.load.peak_pressure;
+            let Some(seed) = response.seed else {
+                return Ok((report, None));
+            };
+            report.griffith_crack_length = Some(seed.griffith_crack_length);
+            (seed.crack_length, seed.origin)
+        }
+        FractureSpec::Manual {
+            crack_length,
+            origin,
+            ..
+        } => {
+            let load = coupling::pane_load(job.charge, job.pose, width, height, thickness)
+                .map_err(blast)?;
+            report.peak_pressure = load.peak_pressure;
+            // Strictly inside the outline, as the fracture crate requires.
+            let inset = 0.5 * width.max(height) / f64::from(GRID);
+            let origin = origin.map(DVec2::from_array).unwrap_or(load.nearest);
+            (
+                crack_length,
+                origin.clamp(
+                    DVec2::splat(inset),
+                    DVec2::new(width - inset, height - inset),
+                ),
+            )
+        }
+    };
+    let outline = Outline::rectangle(width, height)
+        .map_err(|e| broken(fracture::FractureError::from(e).into()))?;
+    let params = FractureParams {
+        crack_length,
+        origins: vec![origin],
+        branch_angle_deg: branch,
+        angle_variation_deg: variation,
+        wiggle_probability: wiggle_p,
+        wiggle_angle_deg: wiggle,
+        grid_resolution: GRID,
+        seed: job.seed,
+        ..FractureParams::DEFAULT
+    };
+    let shattered = shatter(
+        &outline,
+        &params,
+        &ShatterParams {
+            thickness,
+            density: job.density,
+            uv: None,
+        },
+    )
+    .map_err(broken)?;
+    report.crack_length = Some(crack_length);
+    report.fragments = shattered.shards.len();
+    let fragments: Vec<fracture::Fragment> = shattered
+        .shards
+        .iter()
+        .map(|s| s.fragment.clone())
+        .collect();
+    let triangles: Vec<Vec<[u32; 3]>> = shattered
+        .shards
+        .iter()
+        .map(|s| s.triangles.clone())
+        .collect();
+    report.pattern_png = PatternDrawing::new(&shattered.pattern, &fragments, &triangles)
+        .png()
+        .ok();
+
+    let corner = DVec2::new(0.5 * width, 0.5 * height);
+    let shards = shattered
+        .shards
+        .into_iter()
+        .enumerate()
+        .map(|(k, shard)| {
+            let vertices = shard
+                .mesh
+                .positions
+                .iter()
+                .zip(&shard.mesh.normals)
+                .zip(&shard.mesh.uvs)
+                .map(|((p, n), t)| glb::Vertex {
+                    position: p.as_vec3().to_array(),
+                    normal: n.as_vec3().to_array(),
+                    uv: [t.x as f32, 1.0 - t.y as f32],
+                })
+                .collect();
+            let flat = |tris: &[[u32; 3]]| tris.iter().flatten().copied().collect::<Vec<u32>>();
+            let render = glb::Mesh {
+                name: format!("{name}-shard-{k}"),
+                vertices,
+                primitives: vec![
+                    glb::Primitive {
+                        indices: flat(&shard.mesh.surface),
+                        material: job.material,
+                    },
+                    glb::Primitive {
+                        indices: flat(&shard.mesh.interior),
+                        material: job.interior,
+                    },
+                ],
+            };
+            let centre = shard.position.truncate();
+            let position = job.pose.transform_point((centre - corner).extend(0.0));
+            ShardBody {
+                mesh: shard.prism,
+                mass: shard.mass,
+                pose: Pose::new(position, job.pose.rotation),
+                render,
+                front_area: shard.fragment.area,
+            }
+        })
+        .collect();
+    Ok((report, Some(shards)))
+}

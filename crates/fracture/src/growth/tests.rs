@@ -1,0 +1,254 @@
+//! The growth's unit tests: the safety net, corners, exactness against the stretch and the
+//! grid, and the grid memory a pattern costs.
+
+use glam::DVec2;
+
+use super::{AHEAD_CELLS, AHEAD_ROUNDS};
+use crate::geom::cross;
+use crate::params::{ForkChoice, FractureParams};
+use crate::pattern::{Crack, CrackEnd, CrackPattern};
+use crate::{Fracturer, Outline};
+
+#[test]
+fn tips_that_escape_the_outline_stop_at_once() {
+    // With the outline left out of the grid, no tip can hit it: the safety net must stop
+    // every tip soon after it leaves the outline, not at the million-round cap.
+    let o = Outline::rectangle(1.0, 1.0).unwrap();
+    let p = FractureParams {
+        crack_length: 0.01,
+        direction_deg: Some(0.0),
+        ..FractureParams::DEFAULT
+    };
+    let mut f = Fracturer::new();
+    let normal = f.grow(&o, &p).unwrap();
+    assert!(!normal.stats().capped);
+    f.growth.unmarked_outline = true;
+    let pat = f.grow(&o, &p).unwrap();
+    let stats = pat.stats();
+    assert!(stats.capped, "{stats:?}");
+    // A tip is checked whenever its marked part runs out, at least every
+    // AHEAD_ROUNDS + 1 rounds: it cannot get further than that beyond the outline.
+    let reach = (AHEAD_ROUNDS + 2.0) * p.crack_length;
+    assert!(f64::from(stats.rounds) < (2f64.sqrt() / 2.0 + reach) / p.crack_length + 2.0);
+    let escaped = pat
+        .cracks()
+        .iter()
+        .filter(|c| c.ended == CrackEnd::Capped)
+        .count();
+    assert!(escaped > 0);
+    for c in pat.cracks() {
+        assert!(c.end.x.abs().max(c.end.y.abs()) < 1.0 + reach, "{c:?}");
+        assert!(c.ended != CrackEnd::Capped || !o.contains(c.end), "{c:?}");
+    }
+}
+
+#[test]
+fn cracks_through_corners_end_there() {
+    // From the centre towards a corner, both halves run into opposite corners (to
+    // rounding), where two sides meet: a touch at both sides' ends, which must count
+    // whichever side the rounding favours.
+    for (w, h) in [(1.0, 1.0), (1.0, 0.7), (0.3, 1.9), (2.5, 0.01)] {
+        let o = Outline::rectangle(w, h).unwrap();
+        for grid_resolution in [16, 2048] {
+            let p = FractureParams {
+                crack_length: 10.0 * w.max(h),
+                direction_deg: Some(f64::atan2(h, w).to_degrees()),
+                grid_resolution,
+                ..FractureParams::DEFAULT
+            };
+            let pat = Fracturer::new().grow(&o, &p).unwrap();
+            assert!(!pat.stats().capped, "{w} × {h}");
+            assert_eq!(pat.cracks().len(), 2);
+            for c in pat.cracks() {
+                assert!(matches!(c.ended, CrackEnd::HitOutline(_)), "{c:?}");
+                let corner = DVec2::new(
+                    if c.end.x > 0.5 * w { w } else { 0.0 },
+                    if c.end.y > 0.5 * h { h } else { 0.0 },
+                );
+                assert!((c.end - corner).length() < 1e-12, "{c:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_single_straight_crack_ends_on_the_outline() {
+    let o = Outline::rectangle(1.0, 1.0).unwrap();
+    let p = FractureParams {
+        crack_length: 10.0,
+        direction_deg: Some(30.0),
+        ..FractureParams::DEFAULT
+    };
+    let pat = Fracturer::new().grow(&o, &p).unwrap();
+    assert_eq!(pat.cracks().len(), 2);
+    for c in pat.cracks() {
+        assert!(matches!(c.ended, CrackEnd::HitOutline(_)), "{c:?}");
+        let e = c.end;
+        let on_side = e.x.abs() < 1e-12
+            || (e.x - 1.0).abs() < 1e-12
+            || e.y.abs() < 1e-12
+            || (e.y - 1.0).abs() < 1e-12;
+        assert!(on_side, "{e}");
+    }
+}
+
+mod exactness {
+    use super::*;
+
+    /// The first crack that differs in any bit, if one does.
+    fn first_difference(a: &CrackPattern, b: &CrackPattern) -> Option<(usize, Crack, Crack)> {
+        a.cracks()
+            .iter()
+            .zip(b.cracks())
+            .enumerate()
+            .find(|(_, (x, y))| x != y)
+            .map(|(i, (x, y))| (i, *x, *y))
+    }
+
+    /// The first two cracks that run along each other (collinear, overlapping by more than
+    /// 1e-9 m), if any.
+    fn overlapping(p: &CrackPattern) -> Option<(usize, usize)> {
+        let c = p.cracks();
+        for i in 0..c.len() {
+            let (a, b) = (c[i].start, c[i].end);
+            let len = (b - a).length();
+            if len < 1e-12 {
+                continue;
+            }
+            let d = (b - a) / len;
+            for (j, o) in c.iter().enumerate().skip(i + 1) {
+                let (s0, s1) = ((o.start - a).dot(d), (o.end - a).dot(d));
+                let off = cross(d, o.start - a).abs().max(cross(d, o.end - a).abs());
+                let overlap = s0.max(s1).min(len) - s0.min(s1).max(0.0);
+                if off < 1e-9 && overlap > 1e-9 {
+                    return Some((i, j));
+                }
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn tips_running_head_on_along_one_line_stop_where_they_meet() {
+        // Two trees on one horizontal line, both starting horizontally: edges of the two run
+        // head on along that line. Where they meet both stop (none runs on along the other),
+        // and where one stopped short the other stops on its end, whatever the stretch.
+        let o = Outline::rectangle(1.0, 1.0).unwrap();
+        let mut f = Fracturer::new();
+        for fork_choice in [ForkChoice::Fifo, ForkChoice::Random] {
+            for seed in 0..24 {
+                for wiggle_probability in [0.0, 0.2] {
+                    let p = FractureParams {
+                        crack_length: 0.05,
+                        origins: alloc::vec![DVec2::new(0.2, 0.5), DVec2::new(0.8, 0.5)],
+                        direction_deg: Some(0.0),
+                        wiggle_probability,
+                        fork_choice,
+                        seed,
+                        ..FractureParams::DEFAULT
+                    };
+                    let base = f.grow(&o, &p).unwrap();
+                    let case = (fork_choice, seed, wiggle_probability);
+                    assert_eq!(overlapping(&base), None, "{case:?}");
+                    for scale in [0.05, 3.0] {
+                        let other = f.growth.grow(&o, &p, scale).unwrap();
+                        assert_eq!(first_difference(&base, &other), None, "{case:?} {scale}");
+                        assert_eq!(base.cracks().len(), other.cracks().len());
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_pattern_depends_neither_on_the_stretch_marked_ahead_nor_on_the_grid() {
+        let o = Outline::rectangle(1.0, 1.0).unwrap();
+        // The bench's pattern (straight cracks on a lattice of directions, many ties), and a
+        // stochastic one (angle variation, wiggles, a random first direction).
+        let sets = [
+            FractureParams {
+                crack_length: 0.000634,
+                direction_deg: Some(0.0),
+                ..FractureParams::DEFAULT
+            },
+            FractureParams {
+                crack_length: 0.004,
+                direction_deg: None,
+                angle_variation_deg: 20.0,
+                wiggle_probability: 0.3,
+                wiggle_angle_deg: 20.0,
+                grid_resolution: 1024,
+                seed: 5,
+                ..FractureParams::DEFAULT
+            },
+        ];
+        let mut f = Fracturer::new();
+        for p in sets {
+            let base = f.grow(&o, &p).unwrap();
+            let fragments = f.fragments(&base);
+            assert!(base.cracks().len() > 100 && fragments.len() > 20);
+            for scale in [0.05, 3.0] {
+                let other = f.growth.grow(&o, &p, scale).unwrap();
+                assert_eq!(first_difference(&base, &other), None, "scale {scale}");
+                assert_eq!(base.cracks().len(), other.cracks().len());
+                assert!(f.fragments(&other) == fragments, "scale {scale}");
+            }
+            for grid in [256, 512, 8192] {
+                let q = FractureParams {
+                    grid_resolution: grid,
+                    ..p.clone()
+                };
+                let other = f.grow(&o, &q).unwrap();
+                assert_eq!(first_difference(&base, &other), None, "grid {grid}");
+                assert_eq!(base.cracks().len(), other.cracks().len());
+                assert!(f.fragments(&other) == fragments, "grid {grid}");
+            }
+        }
+    }
+}
+
+/// Memory grows with crack length, not grid area: an 8192² grid allocates only the block
+/// entries and tile tables the cracks touch, far below the 256 MiB of a dense `u32` grid.
+#[test]
+fn a_fine_grid_allocates_only_what_the_cracks_touch() {
+    let pane = Outline::rectangle(1.0, 1.0).unwrap();
+    let a_c = 0.05;
+    let p = FractureParams {
+        crack_length: a_c,
+        grid_resolution: 8192,
+        ..FractureParams::DEFAULT
+    };
+    let pattern = Fracturer::new().grow(&pane, &p).unwrap();
+    let m = pattern.stats().grid;
+    let dense = 8192usize * 8192 * 4;
+    assert!(
+        m.bytes < dense / 16,
+        "8192² grid: {} tiles, {} bytes ({:.2}% of dense)",
+        m.tiles,
+        m.bytes,
+        100.0 * m.bytes as f64 / dense as f64
+    );
+    // Every edge is marked up to its end plus at most the stretch marked ahead (and one round),
+    // the outline's sides once: that is the length drawn into the grid.
+    let cell = 1.0 / 8192.0;
+    let ahead = (AHEAD_CELLS * cell).max(AHEAD_ROUNDS * a_c);
+    let drawn: f64 = pattern
+        .cracks()
+        .iter()
+        .map(|c| ((c.end - c.start).length() + ahead + a_c).min(2f64.sqrt()))
+        .sum::<f64>()
+        + 4.0;
+    // A metre drawn crosses at most √2 × 8192 / 16 blocks of 16 × 16 cells (twice that with
+    // the cells within a millionth of a cell of a block side, plus the two end blocks of each
+    // stretch); each costs one 40-byte entry and at worst a whole tile's 260 bytes of table.
+    // Plus the directory: 4 bytes per 128 × 128-cell tile of the grid.
+    let stretches = pattern.cracks().len() as f64 * (1.0 + 2f64.sqrt() / ahead) + 4.0;
+    let blocks = 2.0 * drawn * 2f64.sqrt() * 8192.0 / 16.0 + 2.0 * stretches;
+    let directory = (8194.0f64 / 128.0).ceil().powi(2) * 4.0;
+    let bound = 300.0 * blocks + directory;
+    assert!(
+        (m.bytes as f64) < bound,
+        "{} bytes for {drawn} m drawn (bound {bound})",
+        m.bytes
+    );
+}

@@ -1,0 +1,434 @@
+//! One call from a pane's outline to 3D shards ready to become rigid bodies (feature
+//! `triangulation`).
+//!
+//! [`shatter`] (or [`Fracturer::shatter`], which reuses an engine's buffers) runs the whole
+//! pipeline: [`grow`](Fracturer::grow) the crack pattern, take its
+//! [fragments](Fracturer::fragments), [triangulate](crate::triangulate) each, then for each
+//! fragment
+//!
+//! 1. [`extrude`] it to the slab's thickness (render mesh, exact mass properties in pane
+//!    coordinates);
+//! 2. put its frame's origin at its centre of mass, [`PaneShard::position`] (pane coordinates,
+//!    `z = 0` at mid-thickness, the axes the pane's);
+//! 3. express the render mesh, the closed [`prism_mesh`] and the [`MassProperties`] in that
+//!    frame, so that a rigid body at `pane_pose · position` starts exactly where the fragment
+//!    was.
+//!
+//! The output is a pure function of the inputs: the same outline and parameters give the same
+//! shards to the bit, whichever engine runs them.
+
+use alloc::vec::Vec;
+use core::fmt;
+
+use blast_core::BlastError;
+use blast_core::mesh::{MassProperties, Mesh};
+use glam::{DVec2, DVec3};
+
+use crate::arrangement::Fragment;
+use crate::engine::Fracturer;
+use crate::outline::Outline;
+use crate::params::{FractureError, FractureParams};
+use crate::pattern::CrackPattern;
+use crate::shard::{Shard, ShardMesh, UvRect, extrude, prism_mesh};
+use crate::triangulate::TriangulationError;
+
+/// The slab a pattern is cut from: thickness, density and texture mapping. Plain data:
+/// `ShatterParams { thickness: 0.01, ..ShatterParams::DEFAULT }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShatterParams {
+    /// Thickness in metres, finite and > 0; the shards span `z ∈ [−t/2, t/2]`. Default
+    /// 0.006 m.
+    pub thickness: f64,
+    /// Density in kg/m³, finite and > 0. Default 2500 kg/m³ (soda-lime glass, as
+    /// [`Material::GLASS`](crate::coupling::Material::GLASS)).
+    pub density: f64,
+    /// The rectangle of pane coordinates the caps' texture covers (`uv = (p − origin) /
+    /// size`, see [`UvRect`]); its origin must be finite and its size finite and > 0. `None`
+    /// (the default) is the outline's bounding box.
+    pub uv: Option<UvRect>,
+}
+
+impl ShatterParams {
+    /// The documented defaults: 6 mm glass, textured over the outline's bounding box.
+    pub const DEFAULT: Self = Self {
+        thickness: 0.006,
+        density: 2500.0,
+        uv: None,
+    };
+
+    /// Checks every field against its documented range.
+    ///
+    /// # Errors
+    ///
+    /// [`ShatterError::OutOfRange`] naming the first offending field.
+    pub fn validate(&self) -> Result<(), ShatterError> {
+        let positive = |name: &'static str, value: f64, expected: &'static str| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(ShatterError::OutOfRange {
+                    name,
+                    value,
+                    expected,
+                })
+            }
+        };
+        positive("thickness", self.thickness, "a finite length > 0 m")?;
+        positive("density", self.density, "a finite density > 0 kg/m³")?;
+        if let Some(uv) = self.uv {
+            for (name, value) in [("uv.origin.x", uv.origin.x), ("uv.origin.y", uv.origin.y)] {
+                if !value.is_finite() {
+                    return Err(ShatterError::OutOfRange {
+                        name,
+                        value,
+                        expected: "finite metres",
+                    });
+                }
+            }
+            positive("uv.size.x", uv.size.x, "a finite length > 0 m")?;
+            positive("uv.size.y", uv.size.y, "a finite length > 0 m")?;
+        }
+        Ok(())
+    }
+}
+
+impl Default for ShatterParams {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// One fragment of a shattered pane as a 3D shard, in its own frame: the origin at its centre
+/// of mass, the axes the pane's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PaneShard {
+    /// The fragment: polygon (pane coordinates, counter-clockwise), area, closing round.
+    pub fragment: Fragment,
+    /// Counter-clockwise triangles indexing `fragment.polygon`.
+    pub triangles: Vec<[u32; 3]>,
+    /// The shard frame's origin, its centre of mass, in pane coordinates (metres; `z = 0`,
+    /// mid-thickness). For a rectangular pane centred on its pose, the shard's world position
+    /// is `pane_pose.transform_point(position − (width/2, height/2, 0))`.
+    pub position: DVec3,
+    /// The render mesh in the shard frame: caps with normals ±z and UVs from
+    /// [`ShatterParams::uv`], flat-shaded side walls (see [`extrude`]).
+    pub mesh: ShardMesh,
+    /// The closed prism in the shard frame (shared vertices, outward triangles): a collider or
+    /// a blast-core panel.
+    pub prism: Mesh,
+    /// Mass properties about the centre of mass, in the shard frame (`center_of_mass` is
+    /// zero), validated by [`MassProperties::new`].
+    pub mass: MassProperties,
+}
+
+/// A shattered pane: its crack pattern and one shard per fragment, in fragment order.
+#[derive(Debug, Clone)]
+pub struct Shattered {
+    /// The crack pattern the shards came from.
+    pub pattern: CrackPattern,
+    /// The shards.
+    pub shards: Vec<PaneShard>,
+}
+
+/// Everything that can stop a pane from being shattered.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ShatterError {
+    /// The crack pattern could not be grown: the outline or a [`FractureParams`] field.
+    Fracture(FractureError),
+    /// A [`ShatterParams`] field is out of range.
+    OutOfRange {
+        /// The field name, as in [`ShatterParams`].
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The accepted range, in words.
+        expected: &'static str,
+    },
+    /// A fragment could not be triangulated (fragments of a grown pattern always can).
+    Triangulation {
+        /// The fragment's index.
+        fragment: usize,
+        /// Why.
+        error: TriangulationError,
+    },
+    /// A shard's prism or mass properties were refused (a degenerate sliver).
+    Shard {
+        /// The shard's (and fragment's) index.
+        shard: usize,
+        /// Why.
+        error: BlastError,
+    },
+}
+
+impl fmt::Display for ShatterError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Fracture(e) => e.fmt(f),
+            Self::OutOfRange {
+                name,
+                value,
+                expected,
+            } => write!(f, "invalid {name} {value}: expected {expected}"),
+            Self::Triangulation { fragment, error } => write!(f, "fragment {fragment}: {error}"),
+            Self::Shard { shard, error } => write!(f, "shard {shard}: {error}"),
+        }
+    }
+}
+
+impl core::error::Error for ShatterError {
+    fn source(&self) -> Option<&(dyn core::error::Error + 'static)> {
+        match self {
+            Self::Fracture(e) => Some(e),
+            Self::OutOfRange { .. } => None,
+            Self::Triangulation { error, .. } => Some(error),
+            Self::Shard { error, .. } => Some(error),
+        }
+    }
+}
+
+impl From<FractureError> for ShatterError {
+    fn from(e: FractureError) -> Self {
+        Self::Fracture(e)
+    }
+}
+
+/// Shatters the pane `outline` with the crack pattern of `params`, cut from the slab `slab`,
+/// with a fresh [`Fracturer`] (see the [module docs](self)).
+///
+/// # Errors
+///
+/// [`ShatterError`] when a parameter is out of range, an origin is not inside the outline, or
+/// a fragment gives no valid shard.
+pub fn shatter(
+    outline: &Outline,
+    params: &FractureParams,
+    slab: &ShatterParams,
+) -> Result<Shattered, ShatterError> {
+    Fracturer::new().shatter(outline, params, slab)
+}
+
+impl Fracturer {
+    /// [`shatter`], reusing this engine's buffers.
+    ///
+    /// # Errors
+    ///
+    /// As [`shatter`].
+    pub fn shatter(
+        &mut self,
+        outline: &Outline,
+        params: &FractureParams,
+        slab: &ShatterParams,
+    ) -> Result<Shattered, ShatterError> {
+        slab.validate()?;
+        let pattern = self.grow(outline, params)?;
+        let fragments = self.fragments(&pattern);
+        let uv = slab.uv.unwrap_or_else(|| {
+            let (lo, hi) = outline.bounds();
+            UvRect {
+                origin: lo,
+                size: hi - lo,
+            }
+        });
+        let mut shards = Vec::with_capacity(fragments.len());
+        for (k, fragment) in fragments.into_iter().enumerate() {
+            let mut triangles = Vec::new();
+            self.triangulator
+                .triangulate_into(&fragment.polygon, &mut triangles)
+                .map_err(|error| ShatterError::Triangulation { fragment: k, error })?;
+            let shard = pane_shard(fragment, triangles, slab.thickness, slab.density, uv)
+                .map_err(|error| ShatterError::Shard { shard: k, error })?;
+            shards.push(shard);
+        }
+        Ok(Shattered { pattern, shards })
+    }
+}
+
+/// The shard of `fragment` (with its `triangles`) in its own frame.
+fn pane_shard(
+    fragment: Fragment,
+    triangles: Vec<[u32; 3]>,
+    thickness: f64,
+    density: f64,
+    uv: UvRect,
+) -> Result<PaneShard, BlastError> {
+    let Shard { mut mesh, mass } = extrude(&fragment.polygon, &triangles, thickness, density, uv);
+    let c = mass.center_of_mass;
+    let centre = DVec2::new(c.x, c.y);
+    let local: Vec<DVec2> = fragment.polygon.iter().map(|&p| p - centre).collect();
+    let prism = prism_mesh(&local, &triangles, thickness)?;
+    let mass = MassProperties::new(mass.mass, DVec3::ZERO, mass.inertia)?;
+    let offset = DVec3::new(c.x, c.y, 0.0);
+    for p in &mut mesh.positions {
+        *p -= offset;
+    }
+    Ok(PaneShard {
+        fragment,
+        triangles,
+        position: offset,
+        mesh,
+        prism,
+        mass,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::triangulate::triangulate_all;
+
+    fn stochastic() -> FractureParams {
+        FractureParams {
+            crack_length: 0.05,
+            origins: alloc::vec![DVec2::new(0.55, 0.35)],
+            angle_variation_deg: 20.0,
+            wiggle_probability: 0.3,
+            wiggle_angle_deg: 20.0,
+            grid_resolution: 512,
+            seed: 9,
+            ..FractureParams::DEFAULT
+        }
+    }
+
+    /// The steps [`shatter`] replaces, written out as callers wrote them before it.
+    fn by_hand(outline: &Outline, params: &FractureParams, t: f64, rho: f64) -> Vec<PaneShard> {
+        let mut engine = Fracturer::new();
+        let pattern = engine.grow(outline, params).unwrap();
+        let pieces = triangulate_all(engine.fragments(&pattern)).unwrap();
+        let (lo, hi) = outline.bounds();
+        let uv = UvRect {
+            origin: DVec2::ZERO,
+            size: hi - lo,
+        };
+        pieces
+            .into_iter()
+            .map(|piece| {
+                let polygon = &piece.fragment.polygon;
+                let shard = extrude(polygon, &piece.triangles, t, rho, uv);
+                let c = shard.mass.center_of_mass;
+                let centre = DVec2::new(c.x, c.y);
+                let local: Vec<DVec2> = polygon.iter().map(|&p| p - centre).collect();
+                let prism = prism_mesh(&local, &piece.triangles, t).unwrap();
+                let mass =
+                    MassProperties::new(shard.mass.mass, DVec3::ZERO, shard.mass.inertia).unwrap();
+                let offset = DVec3::new(c.x, c.y, 0.0);
+                let mut mesh = shard.mesh;
+                mesh.positions = mesh.positions.iter().map(|p| *p - offset).collect();
+                PaneShard {
+                    fragment: piece.fragment,
+                    triangles: piece.triangles,
+                    position: offset,
+                    mesh,
+                    prism,
+                    mass,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn shatter_is_the_pipeline_to_the_bit_with_any_engine() {
+        let pane = Outline::rectangle(1.2, 0.8).unwrap();
+        let params = stochastic();
+        let slab = ShatterParams {
+            thickness: 0.008,
+            density: 2400.0,
+            ..ShatterParams::DEFAULT
+        };
+        let want = by_hand(&pane, &params, 0.008, 2400.0);
+        assert!(want.len() > 10, "{}", want.len());
+        let fresh = shatter(&pane, &params, &slab).unwrap();
+        assert!(fresh.shards == want);
+        // An engine that shattered something else first gives the same bits.
+        let mut engine = Fracturer::new();
+        let other = FractureParams {
+            seed: 3,
+            crack_length: 0.03,
+            ..params.clone()
+        };
+        engine.shatter(&pane, &other, &slab).unwrap();
+        let reused = engine.shatter(&pane, &params, &slab).unwrap();
+        assert!(reused.shards == want);
+        assert_eq!(reused.pattern.cracks(), fresh.pattern.cracks());
+    }
+
+    #[test]
+    fn shards_are_in_their_own_frames_and_tile_the_pane() {
+        let pane = Outline::rectangle(1.2, 0.8).unwrap();
+        let slab = ShatterParams::DEFAULT;
+        let s = shatter(&pane, &stochastic(), &slab).unwrap();
+        let mut mass = 0.0;
+        for shard in &s.shards {
+            mass += shard.mass.mass;
+            assert_eq!(shard.mass.center_of_mass, DVec3::ZERO);
+            // The prism's own mass properties: the same mass, centred on the frame's origin.
+            let m = MassProperties::from_mesh(&shard.prism, slab.density).unwrap();
+            assert!((m.mass - shard.mass.mass).abs() < 1e-9 * m.mass);
+            assert!(m.center_of_mass.length() < 1e-9);
+            // The render mesh, moved back by `position`, is the fragment's extrusion.
+            let p0 = shard.mesh.positions[0] + shard.position;
+            let q0 = shard.fragment.polygon[0].extend(0.5 * slab.thickness);
+            assert!((p0 - q0).length() < 1e-12, "{p0} {q0}");
+            assert_eq!(shard.position.z, 0.0);
+        }
+        let want = pane.area() * slab.thickness * slab.density;
+        assert!((mass - want).abs() < 1e-9 * want, "{mass} {want}");
+    }
+
+    #[test]
+    fn bad_slabs_and_patterns_are_typed_errors() {
+        let pane = Outline::rectangle(1.0, 1.0).unwrap();
+        let p = FractureParams::DEFAULT;
+        for (slab, name) in [
+            (
+                ShatterParams {
+                    thickness: 0.0,
+                    ..ShatterParams::DEFAULT
+                },
+                "thickness",
+            ),
+            (
+                ShatterParams {
+                    density: f64::NAN,
+                    ..ShatterParams::DEFAULT
+                },
+                "density",
+            ),
+            (
+                ShatterParams {
+                    uv: Some(UvRect {
+                        origin: DVec2::ZERO,
+                        size: DVec2::new(1.0, -1.0),
+                    }),
+                    ..ShatterParams::DEFAULT
+                },
+                "uv.size.y",
+            ),
+        ] {
+            match shatter(&pane, &p, &slab) {
+                Err(ShatterError::OutOfRange { name: n, .. }) => assert_eq!(n, name),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
+        let e = shatter(
+            &pane,
+            &p,
+            &ShatterParams {
+                thickness: -1.0,
+                ..ShatterParams::DEFAULT
+            },
+        )
+        .unwrap_err();
+        assert_eq!(
+            alloc::string::ToString::to_string(&e),
+            "invalid thickness -1: expected a finite length > 0 m"
+        );
+        let outside = FractureParams {
+            origins: alloc::vec![DVec2::new(2.0, 0.5)],
+            ..FractureParams::DEFAULT
+        };
+        assert!(matches!(
+            shatter(&pane, &outside, &ShatterParams::DEFAULT),
+            Err(ShatterError::Fracture(FractureError::Param(_)))
+        ));
+    }
+}

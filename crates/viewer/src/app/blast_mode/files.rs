@@ -1,0 +1,148 @@
+//! Blast mode: opening scenes, scene files and glTF meshes; exporting the animation.
+
+use super::*;
+
+impl BlastMode {
+    /// Loads the built-in scene or scene file `name_or_path`.
+    ///
+    /// # Errors
+    /// The scene loader's message (file, field, problem).
+    pub fn open_scene(&mut self, name_or_path: &str) -> Result<String, String> {
+        let loaded = LoadedScene::open(name_or_path).map_err(|e| e.to_string())?;
+        let doc = preview::scene_document(&loaded)?;
+        let c = &loaded.scene.charges[0];
+        let standoff = DVec3::from_array(c.position).distance(target_point(&loaded));
+        self.knobs = Some(Knobs {
+            charge_mass: c.mass,
+            standoff,
+            damping: loaded.scene.simulation.damping,
+            gravity: -loaded.scene.simulation.gravity[1],
+        });
+        let msg = format!(
+            "loaded {} ({} objects, {} nodes)",
+            loaded.source,
+            loaded.scene.objects.len(),
+            doc.nodes.len()
+        );
+        self.loaded = Some(loaded);
+        self.show(doc, false);
+        Ok(msg)
+    }
+
+    /// Opens a dropped or typed file: a scene (`.toml`), or a glTF (`.glb`/`.gltf`) — an animated
+    /// one (a bake's output) plays back; a still mesh is put 3 m in front of a 1 kg charge.
+    ///
+    /// # Errors
+    /// A message naming the file and the problem; the current scene stays.
+    pub fn open_path(
+        &mut self,
+        ctx: &egui::Context,
+        settings: &mut BlastSettings,
+        path: &Path,
+    ) -> Result<String, String> {
+        let _ = ctx;
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .unwrap_or_default();
+        let text = path.display().to_string();
+        let msg = match ext.as_str() {
+            "toml" => self.open_scene(&text)?,
+            "glb" | "gltf" => {
+                let doc = preview::read_animated_gltf(path)?;
+                if doc.animations.is_empty() {
+                    self.open_mesh(path)?
+                } else {
+                    self.loaded = None;
+                    self.knobs = None;
+                    let n = doc.nodes.len();
+                    let d = doc.animations[0].times.last().copied().unwrap_or(0.0);
+                    self.show(doc, true);
+                    format!("playing {text}: {n} nodes, {d:.2} s")
+                }
+            }
+            _ => {
+                return Err(format!(
+                    "{text}: not a scene (.toml) or glTF (.glb, .gltf) file"
+                ));
+            }
+        };
+        settings.scene = text;
+        Ok(msg)
+    }
+
+    pub(super) fn open_mesh(&mut self, path: &Path) -> Result<String, String> {
+        use bake::scene::{ChargeSpec, ObjectSpec, OutputSpec, Scene, SimulationSpec};
+        let object = ObjectSpec {
+            name: path
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("mesh")
+                .into(),
+            shape: ShapeSpec::Gltf {
+                path: path.to_path_buf(),
+                scale: 1.0,
+            },
+            position: [0.0, 1.0, 0.0],
+            rotation_deg: [0.0; 3],
+            material: None,
+            density: None,
+            fixed: false,
+            fracture: None,
+            array: None,
+        };
+        let scene = Scene {
+            name: object.name.clone(),
+            charges: vec![ChargeSpec {
+                position: [0.0, 1.0, 3.0],
+                mass: 1.0,
+                explosive: ExplosiveSpec::Name("tnt".into()),
+                burst: BurstSpec::FreeAir,
+            }],
+            objects: vec![object],
+            simulation: SimulationSpec::default(),
+            output: OutputSpec::default(),
+        };
+        let loaded = LoadedScene {
+            scene,
+            base_dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
+            source: path.display().to_string(),
+        };
+        let doc = preview::scene_document(&loaded)?;
+        self.knobs = Some(Knobs {
+            charge_mass: 1.0,
+            standoff: 2.0,
+            damping: 1.0,
+            gravity: 9.81,
+        });
+        self.loaded = Some(loaded);
+        self.show(doc, false);
+        Ok(format!("loaded mesh {}", path.display()))
+    }
+
+    /// Writes the shown animation as `<name>.glb` into `dir` (atomically), the bytes `bake`
+    /// writes for the same scene.
+    ///
+    /// # Errors
+    /// A message naming the file.
+    pub fn export_glb(&self, dir: &Path) -> Result<String, String> {
+        let doc = self.doc.as_ref().ok_or("nothing to export")?;
+        if !self.animated {
+            return Err("simulate first: the still scene has no animation to export".into());
+        }
+        let name = self
+            .loaded
+            .as_ref()
+            .map_or("animation".to_string(), |s| s.scene.name.clone());
+        let bytes = doc.to_glb().map_err(|e| e.to_string())?;
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let path = dir.join(format!("{name}.glb"));
+        bake::mesh_io::write_atomic(&path, &bytes).map_err(|e| e.to_string())?;
+        Ok(format!(
+            "wrote {} ({} KiB)",
+            path.display(),
+            bytes.len() / 1024
+        ))
+    }
+}

@@ -1,0 +1,326 @@
+//! Blast mode: a scene in 3D, the charge, Simulate, then a timeline to scrub the animation.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use blast_core::curves::{Burst, Charge};
+use eframe::egui::{self, Color32, Sense, Vec2};
+use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
+use glam::{DVec3, Vec3};
+
+mod files;
+mod plots;
+mod ui;
+
+use super::preview;
+use super::worker::Worker;
+use crate::render::{Extras, NodeGpu, OrbitCamera, SceneModel, View};
+use bake::glb::Document;
+use bake::scene::{BurstSpec, ExplosiveSpec, LoadedScene, ShapeSpec};
+
+/// TNT density, kg/m³, for the size of the charge marker.
+const TNT_DENSITY: f64 = 1600.0;
+
+/// The Blast mode's persisted choices.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct BlastSettings {
+    /// The scene: a built-in name or a file path.
+    pub scene: String,
+    /// The camera.
+    pub camera: OrbitCamera,
+    /// Playback speed (1 = real time; 0.01 = a hundred times slower).
+    pub speed: f64,
+    /// Show the plots panel.
+    pub plots: bool,
+}
+
+impl Default for BlastSettings {
+    fn default() -> Self {
+        Self {
+            scene: "window".into(),
+            camera: OrbitCamera::default(),
+            speed: 0.05,
+            plots: true,
+        }
+    }
+}
+
+/// The sliders that change the loaded scene before a simulation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Knobs {
+    /// Mass of the first charge, kg.
+    pub charge_mass: f64,
+    /// Distance from the first charge to the target object, m.
+    pub standoff: f64,
+    /// Air-resistance multiplier.
+    pub damping: f64,
+    /// Gravity, m/s² (downwards).
+    pub gravity: f64,
+}
+
+/// A finished simulation: the baked animation as a document.
+#[derive(Debug, Clone)]
+pub struct Simulated {
+    /// Meshes, materials, nodes and the sampled animation.
+    pub doc: Document,
+    /// A one-line summary.
+    pub summary: String,
+}
+
+/// Runs the blast simulation of `scene` into an animation through the bake code
+/// ([`bake::simulate`], then [`bake::Baked::to_document`]: the same document
+/// `bake` writes). `progress` receives the fraction done, 0 to 1.
+///
+/// # Errors
+/// The bake's one-line message (bad scene, charge inside an object, unreadable mesh).
+pub fn simulate(scene: &LoadedScene, progress: impl FnMut(f64)) -> Result<Simulated, String> {
+    let start = std::time::Instant::now();
+    let baked =
+        bake::simulate(scene, &bake::Overrides::default(), progress).map_err(|e| e.to_string())?;
+    let doc = baked.to_document();
+    let fragments = baked.bodies.iter().filter(|b| b.fragment).count();
+    let mut summary = format!(
+        "simulated {}: {} bodies, {fragments} fragments",
+        scene.source,
+        baked.bodies.len()
+    );
+    if let Some(p) = baked
+        .panes
+        .iter()
+        .max_by(|a, b| a.peak_pressure.total_cmp(&b.peak_pressure))
+    {
+        summary += &format!(", peak {:.0} kPa on {}", p.peak_pressure / 1e3, p.name);
+        if let Some(a) = p.crack_length {
+            summary += &format!(", a_c {:.1} mm", a * 1e3);
+        }
+    }
+    if let Some((name, v)) = baked.fastest() {
+        summary += &format!(", fastest {name} {v:.1} m/s");
+    }
+    summary += &format!(" ({:.2} s)", start.elapsed().as_secs_f64());
+    Ok(Simulated { doc, summary })
+}
+
+/// The Blast mode's model.
+#[derive(Debug, Default)]
+pub struct BlastMode {
+    /// The scene as loaded (before the knobs).
+    pub loaded: Option<LoadedScene>,
+    /// Slider values applied to the scene.
+    pub knobs: Option<Knobs>,
+    /// What is shown: the still preview or a simulated animation.
+    pub doc: Option<Arc<Document>>,
+    /// Whether [`Self::doc`] is a simulation (or an animated file) rather than the still preview.
+    pub animated: bool,
+    /// The render model of [`Self::doc`].
+    pub model: Option<Arc<SceneModel>>,
+    /// Bumped on every new model (the GPU side re-uploads).
+    pub model_id: u64,
+    /// Playback time, s.
+    pub time: f32,
+    /// Whether playback runs.
+    pub playing: bool,
+    /// Selected node (picked in the view).
+    pub selected: Option<usize>,
+    /// Path typed into the open field.
+    pub path_text: String,
+    /// Where Export glTF writes (the app sets it; empty means `out`).
+    pub export_dir: std::path::PathBuf,
+    worker: Option<Worker<LoadedScene, Result<Simulated, String>>>,
+    progress: Arc<std::sync::atomic::AtomicU32>,
+    poses: Arc<Vec<NodeGpu>>,
+    charges: Vec<(Vec3, f32)>,
+    pending: Vec<Result<String, String>>,
+}
+
+fn tnt_mass(mass: f64, explosive: &ExplosiveSpec) -> f64 {
+    use blast_core::explosive::Explosive;
+    match explosive {
+        ExplosiveSpec::Factor(f) => mass * f,
+        ExplosiveSpec::Name(n) => {
+            let n = n.to_ascii_lowercase();
+            let e = Explosive::NAMED
+                .into_iter()
+                .find(|e| {
+                    e.name().to_ascii_lowercase().replace(' ', "-") == n
+                        || e.name().eq_ignore_ascii_case(&n)
+                })
+                .unwrap_or_default();
+            e.tnt_equivalent_mass(mass)
+        }
+    }
+}
+
+/// The object the charge is aimed at: the first fracturing pane, else the first object.
+fn target_point(scene: &LoadedScene) -> DVec3 {
+    let objects = &scene.scene.objects;
+    let target = objects
+        .iter()
+        .find(|o| matches!(o.shape, ShapeSpec::Pane { .. }))
+        .or_else(|| objects.first());
+    target.map_or(DVec3::ZERO, |o| DVec3::from_array(o.position))
+}
+
+impl BlastMode {
+    /// The loaded scene with the knobs applied.
+    pub fn tuned_scene(&self) -> Option<LoadedScene> {
+        let mut s = self.loaded.clone()?;
+        if let Some(k) = self.knobs {
+            let target = target_point(&s);
+            let sim = &mut s.scene.simulation;
+            sim.damping = k.damping;
+            sim.gravity = [0.0, -k.gravity, 0.0];
+            let c = &mut s.scene.charges[0];
+            c.mass = k.charge_mass;
+            let dir = (DVec3::from_array(c.position) - target).normalize_or(DVec3::Z);
+            c.position = (target + dir * k.standoff).to_array();
+        }
+        Some(s)
+    }
+
+    pub(super) fn update_charges(&mut self) {
+        self.charges = self
+            .tuned_scene()
+            .map(|s| {
+                s.scene
+                    .charges
+                    .iter()
+                    .map(|c| {
+                        (
+                            DVec3::from_array(c.position).as_vec3(),
+                            ((3.0 * c.mass / (4.0 * std::f64::consts::PI * TNT_DENSITY)).cbrt()
+                                as f32)
+                                .max(0.03),
+                        )
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+    }
+
+    /// Shows `doc` (a preview, or an animation when `animated`).
+    pub fn show(&mut self, doc: Document, animated: bool) {
+        self.update_charges();
+        let model = SceneModel::from_document(
+            &doc,
+            &Extras {
+                charges: self.charges.clone(),
+                ground: true,
+            },
+        );
+        self.doc = Some(Arc::new(doc));
+        self.model = Some(Arc::new(model));
+        self.model_id += 1;
+        self.animated = animated;
+        self.time = 0.0;
+        self.playing = animated;
+        self.selected = None;
+    }
+
+    /// Starts the simulation of the tuned scene in the background.
+    pub fn simulate(&mut self, ctx: &egui::Context) -> Result<String, String> {
+        let scene = self.tuned_scene().ok_or("no scene loaded")?;
+        let progress = self.progress.clone();
+        progress.store(0, std::sync::atomic::Ordering::Relaxed);
+        let worker = self.worker.get_or_insert_with(|| {
+            let ctx = ctx.clone();
+            let repaint = ctx.clone();
+            Worker::spawn(
+                "blast simulation",
+                move |s: LoadedScene| {
+                    let mut last = 0u32;
+                    simulate(&s, |f| {
+                        let pct = (f.clamp(0.0, 1.0) * 100.0) as u32;
+                        if pct != last {
+                            last = pct;
+                            progress.store(pct, std::sync::atomic::Ordering::Relaxed);
+                            repaint.request_repaint();
+                        }
+                    })
+                },
+                move || ctx.request_repaint(),
+            )
+        });
+        worker.request(scene);
+        Ok("simulating…".into())
+    }
+
+    /// Whether a simulation is running.
+    pub fn busy(&self) -> bool {
+        self.worker.as_ref().is_some_and(Worker::busy)
+    }
+
+    /// Simulation progress, percent.
+    pub fn progress(&self) -> u32 {
+        self.progress.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// Messages from background work since the last call.
+    pub fn poll(&mut self) -> Vec<Result<String, String>> {
+        let mut out = std::mem::take(&mut self.pending);
+        if let Some((_, result)) = self.worker.as_mut().and_then(Worker::poll) {
+            match result {
+                Ok(sim) => {
+                    out.push(Ok(sim.summary.clone()));
+                    self.show(sim.doc, true);
+                }
+                Err(e) => out.push(Err(e)),
+            }
+        }
+        out
+    }
+
+    /// Animation length, s.
+    pub fn duration(&self) -> f32 {
+        self.model.as_ref().map_or(0.0, |m| m.duration())
+    }
+
+    /// The sample interval of the animation, s.
+    pub(super) fn frame_dt(&self) -> f32 {
+        self.model
+            .as_ref()
+            .and_then(|m| (m.times.len() > 1).then(|| m.times[1] - m.times[0]))
+            .unwrap_or(1.0 / 60.0)
+    }
+
+    /// Play or pause (restarts at the end).
+    pub fn toggle_play(&mut self) {
+        if !self.playing && self.time >= self.duration() {
+            self.time = 0.0;
+        }
+        self.playing = !self.playing && self.duration() > 0.0;
+    }
+
+    /// One animation frame forward, paused.
+    pub fn step_frame(&mut self) {
+        self.playing = false;
+        self.time = (self.time + self.frame_dt()).min(self.duration());
+    }
+
+    /// Advances playback by `dt` wall seconds at `speed`.
+    pub fn advance(&mut self, dt: f64, speed: f64) {
+        if self.playing {
+            self.time = (self.time + (dt * speed) as f32).min(self.duration());
+            if self.time >= self.duration() {
+                self.playing = false;
+            }
+        }
+    }
+
+    /// Moves the camera to a preset view of the scene.
+    pub fn set_view(&mut self, settings: &mut BlastSettings, view: View) {
+        let bounds = self.model.as_ref().map_or(
+            (Vec3::new(-1.0, 0.0, -1.0), Vec3::new(1.0, 2.0, 1.0)),
+            |m| m.bounds,
+        );
+        let bounds = match &self.model {
+            Some(m) if self.animated => {
+                let times: Vec<f32> = (0..=8).map(|i| m.duration() * i as f32 / 8.0).collect();
+                m.motion_bounds(&times)
+            }
+            _ => bounds,
+        };
+        settings.camera = OrbitCamera::framing(bounds, view);
+    }
+}
