@@ -155,20 +155,3 @@ mod imp {
 
 #[cfg(any(feature = "std", feature = "libm"))]
 pub use imp::*;
-
-/// `acos` from the platform's maths library whenever `std` is on, even with `libm` (then
-/// `libm`'s without `std`): the one exception to the routing above, for the angle of
-/// incidence of [`pane_load`](crate::coupling::pane_load). The bake computed that angle with
-/// `std`'s `acos` before the coupling moved here, and `libm`'s differs from glibc's in the last
-/// bit for about one input in twenty: keeping `std`'s keeps the bake's files byte for byte.
-#[inline]
-pub fn acos_platform_first(x: f64) -> f64 {
-    #[cfg(feature = "std")]
-    {
-        x.acos()
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        imp::acos(x)
-    }
-}

@@ -65,7 +65,7 @@ pub fn pane_load(
     let blast = charge.parameters_at(distance)?;
     let cos_alpha = (to_charge.z.abs() / distance).clamp(0.0, 1.0);
     let cr0 = blast.reflected_overpressure / blast.side_on_overpressure;
-    let alpha = math::acos_platform_first(cos_alpha);
+    let alpha = math::acos(cos_alpha);
     let cr = reflection_coefficient(alpha, blast.side_on_overpressure, cr0);
     Ok(PaneLoad {
         peak_pressure: cr * blast.side_on_overpressure,
