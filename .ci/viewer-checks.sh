@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The viewer's GPU checks (issue 5 §4), called from .ci/run after the plain tests.
+# The viewer's GPU checks, called from .ci/run after the plain tests.
 #
 # 1. The wgpu image-snapshot tests (`--features gpu-snapshots`) on Mesa lavapipe, a software
 #    Vulkan driver, so CI needs no GPU. They also print the frame times the README quotes.
@@ -35,10 +35,16 @@ cargo test -p viewer --features gpu-snapshots --test viewer_gpu --locked -- --no
   | tee /tmp/viewer-gpu-tests.log | grep -E "FRAME TIME|adapter:|test result|panicked|FAILED" || true
 grep -q "test result: ok" /tmp/viewer-gpu-tests.log || { cat /tmp/viewer-gpu-tests.log; exit 1; }
 
-step "the real window under Xvfb"
-cargo build -p viewer --bin viewer --locked
+step "bake-gpu --frames: a contact sheet with the viewer's renderer"
+cargo build -p viewer --bin viewer --bin bake-gpu --locked
 target_dir="${CARGO_TARGET_DIR:-target}"
 work=$(mktemp -d)
+"$target_dir/debug/bake-gpu" --quiet --frames 3 --view side --out "$work/sheet"
+sheet="$work/sheet/window-side.png"
+[ -s "$sheet" ] || { echo "bake-gpu wrote no contact sheet"; exit 1; }
+echo "contact sheet: $(convert "$sheet" -format "%wx%h, %k colours" info:)"
+
+step "the real window under Xvfb"
 # -displayfd: Xvfb picks a free display number and writes it once it accepts connections.
 Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3>"$work/display" >"$work/xvfb.log" 2>&1 &
 xvfb=$!
@@ -61,6 +67,6 @@ spread=$(convert "$work/shot.png" -colorspace Gray -format "%[fx:standard_deviat
 echo "screenshot: $colours colours, grey standard deviation $spread"
 mkdir -p target/viewer-ci && cp "$work/shot.png" target/viewer-ci/window.png
 awk -v c="$colours" -v s="$spread" 'BEGIN { exit !(c > 50 && s > 0.02) }' || { echo "the screenshot is blank"; cat "$work/viewer.log"; exit 1; }
-grep -q "viewer: frames" "$work/viewer.log" && grep "viewer: frames" "$work/viewer.log"
+grep "viewer: frames" "$work/viewer.log" || { echo "the viewer reported no frames"; cat "$work/viewer.log"; exit 1; }
 
 step "viewer checks passed in $((SECONDS - start))s"

@@ -1,5 +1,5 @@
 //! Scenario tests of the Kingery–Bulmash curves against independent numbers: Rankine–Hugoniot
-//! consistency (the agreement the reference README states), the arrival-time derivative,
+//! consistency (the fits agree to 1–6 %), the arrival-time derivative,
 //! closed-form ideal-gas values, the Kinney–Graham formula, and the invariants of the extension.
 //!
 //! Each test prints the worst deviation it found, so `cargo test -- --nocapture` shows the
@@ -102,7 +102,7 @@ fn arrival_time_derivative_matches_shock_velocity() {
 
 #[test]
 fn ideal_gas_checks_at_one_atmosphere() {
-    // formulas.csv F7, F8: P_s = 1 atm (14.696 psi) -> q = 4.59 psi, P_r = 40.4 psi.
+    // Rankine–Hugoniot relations (ideal gas, gamma = 1.4): P_s = 1 atm (14.696 psi) -> q = 4.59 psi, P_r = 40.4 psi.
     let ps = rh::AMBIENT_PRESSURE;
     let q = rh::dynamic_pressure(ps) / PSI;
     let pr = rh::reflected_overpressure(ps) / PSI;
@@ -131,7 +131,7 @@ fn ideal_gas_checks_at_one_atmosphere() {
 
 #[test]
 fn side_on_overpressure_within_kinney_graham_band() {
-    // formulas.csv F1: Kinney & Graham 1985 is within +-10 % of KB free air for Z = 0.06-20.
+    // Kinney & Graham, Explosive Shocks in Air (1985), is within +-10 % of KB free air for Z = 0.06-20.
     // Measured: 11.2 % at Z = 9.1 (KB above K&G), so the bound is 12 %; a wrong coefficient
     // would move P_s by far more.
     let kg = |z: f64| {

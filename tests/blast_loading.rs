@@ -167,7 +167,7 @@ fn granularities_give_the_same_head_on_impulse() {
 }
 
 /// The predictor–corrector front against the Kingery–Bulmash arrival time: at `t = t_a(R)` the
-/// front's radius is within 6 % of `R` (the reference README: KB U and `dt_a/dZ` agree to 1–6 %),
+/// front's radius is within 6 % of `R` (the Kingery–Bulmash U and `dt_a/dZ` fits agree to 1–6 %),
 /// and the arrival-time front model strikes a panel exactly at `t_a(R)`.
 #[test]
 fn front_radius_matches_arrival_time() {

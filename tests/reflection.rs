@@ -92,7 +92,7 @@ fn continuous_in_overpressure() {
 
 #[test]
 fn transition_angles_of_two_shock_theory() {
-    // formulas.csv F11: 39.97 deg for strong shocks, 65.6 deg at 1 psi, larger for weaker ones.
+    // Oblique-shock detachment angle (ideal gas, gamma = 1.4): 39.97 deg for strong shocks, 65.6 deg at 1 psi, larger for weaker ones.
     let strong = transition_angle(1e9).to_degrees();
     let one_psi = transition_angle(PSI).to_degrees();
     println!("transition: strong {strong:.3} deg, 1 psi {one_psi:.3} deg");
@@ -147,7 +147,7 @@ fn weak_shocks_rise_near_and_past_the_transition() {
 
 #[test]
 fn regular_region_near_conwep() {
-    // formulas.csv F10 (CONWEP / LS-DYNA): C_r = 1 + cos a - 2 cos^2 a + C_r0 cos^2 a, a smooth
+    // The CONWEP / LS-DYNA reflection interpolation: C_r = 1 + cos a - 2 cos^2 a + C_r0 cos^2 a, a smooth
     // blend with no Mach-stem effect. Both share C_r0; in the regular region up to 30 degrees
     // they agree to within 10 % (measured worst: 9.3 %, at 30 degrees).
     let mut worst: f64 = 0.0;

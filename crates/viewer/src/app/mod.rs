@@ -1,4 +1,4 @@
-//! The desktop viewer (issue 5): an eframe app with a Fracture mode and a Blast mode.
+//! The desktop viewer: an eframe app with a Fracture mode and a Blast mode.
 //!
 //! The app is a library so tests reach it: `egui_kittest::Harness` drives [`ViewerApp::ui`]
 //! through AccessKit labels without a window or a GPU. Three kinds of state are kept apart:
