@@ -7,7 +7,7 @@
 //!
 //! 1. [`scene`]: the scene format (TOML) and the built-in scenes → charges and objects;
 //! 2. [`shards`]: each pane's load from the charge → its crack pattern (through
-//!    [`fracture::coupling`] and [`fracture::shatter`]) → shards as rigid bodies;
+//!    [`fracture::coupling`] and [`fracture::shatter()`]) → shards as rigid bodies;
 //! 3. [`pipeline`]: every body into blast-core's [`World`](blast_core::sim::World) →
 //!    the simulation → poses sampled at the frame rate ([`Baked`]) → a glTF document;
 //! 4. [`glb`]: the deterministic binary glTF writer; [`pattern`]: the pattern as PNG, SVG and

@@ -4,7 +4,7 @@
 //! the point of the pane nearest the charge gives the plate's peak bending stress; below the
 //! glass's breaking stress the pane holds, above it the Griffith length `a_c` times the scene's
 //! `crack_scale` is the pattern's crack length, and the cracks start at that nearest point. The
-//! manual mode takes the scene's crack length and origin instead. [`fracture::shatter`] then
+//! manual mode takes the scene's crack length and origin instead. [`fracture::shatter()`] then
 //! grows the pattern and turns every fragment into a shard with its prism mesh, render mesh
 //! and exact mass properties; this module places the shards in the scene and names them.
 

@@ -2,7 +2,7 @@
 
 use core::fmt;
 
-use crate::loading::BodyHandle;
+use crate::handle::BodyHandle;
 
 /// What went wrong in a `blast-core` call.
 ///

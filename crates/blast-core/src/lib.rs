@@ -144,6 +144,7 @@ pub mod body;
 pub mod curves;
 pub mod error;
 pub mod explosive;
+mod handle;
 pub mod loading;
 pub mod mesh;
 pub mod panel;

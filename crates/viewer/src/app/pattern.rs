@@ -321,6 +321,47 @@ mod tests {
     }
 
     #[test]
+    fn export_writes_every_crack_tree() {
+        // Two origins: two crack trees, both in the file (the command line takes one origin).
+        let s = PatternSettings {
+            crack_length: 0.05,
+            grid_resolution: 256,
+            origins: vec![[0.3, 0.4], [0.7, 0.6]],
+            ..PatternSettings::default()
+        };
+        let view = PatternView::grow(&s).unwrap();
+        let one = PatternView::grow(&PatternSettings {
+            origins: vec![[0.3, 0.4]],
+            ..s.clone()
+        })
+        .unwrap();
+        assert_ne!(view.cracks.len(), one.cracks.len());
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("nested").join("p.json");
+        export(&s, ExportFormat::Json, &path).unwrap();
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        assert_eq!(
+            json["fragments"].as_array().unwrap().len(),
+            view.fragments.len()
+        );
+        assert_eq!(json["cracks"].as_array().unwrap().len(), view.cracks.len());
+        // A bad setting is a message and writes nothing.
+        let bad = dir.path().join("bad.svg");
+        let e = export(
+            &PatternSettings {
+                wiggle_probability: 2.0,
+                ..s
+            },
+            ExportFormat::Svg,
+            &bad,
+        )
+        .unwrap_err();
+        assert!(e.contains("wiggle_probability"), "{e}");
+        assert!(!bad.exists());
+    }
+
+    #[test]
     fn bad_settings_read_as_messages() {
         let s = PatternSettings {
             wiggle_probability: 2.0,
