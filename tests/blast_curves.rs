@@ -31,7 +31,7 @@ fn worst(lo: f64, hi: f64, b: Burst, f: impl Fn(&ScaledParameters) -> f64) -> (f
 
 #[test]
 fn shock_velocity_agrees_with_rankine_hugoniot_from_side_on_overpressure() {
-    // Reference README: 0.5 % for Z >= 1, 0.1 % for Z >= 2. That is the free-air fit (measured
+    // Published agreement of the fits with Rankine–Hugoniot: 0.5 % for Z >= 1, 0.1 % for Z >= 2. That is the free-air fit (measured
     // 0.43 % and 0.101 %, the latter at Z = 40, so the bound is 0.11 %); the surface fit is
     // looser (measured 0.54 % and 0.23 %), bounded at 0.6 % and 0.25 %.
     for (b, bound1, bound2) in [
@@ -62,7 +62,7 @@ fn shock_velocity_agrees_with_rankine_hugoniot_from_side_on_overpressure() {
 
 #[test]
 fn reflected_overpressure_agrees_with_ideal_gas_reflection() {
-    // Reference README: within 2 % for Z >= 0.8. That holds for the free-air fit; the surface
+    // Published agreement: within 2 % for Z >= 0.8. That holds for the free-air fit; the surface
     // fit is 3.8 % above the ideal-gas value at Z = 0.8 and within 2 % from Z = 1 on.
     for (b, from) in [(Burst::FreeAir, 0.8), (Burst::Surface, 1.0)] {
         let (w, z) = worst(from, 40.0, b, |p| {
@@ -83,7 +83,7 @@ fn reflected_overpressure_agrees_with_ideal_gas_reflection() {
 
 #[test]
 fn arrival_time_derivative_matches_shock_velocity() {
-    // Reference README: U from d(t_a)/dZ agrees to 1-6 %. Central differences in log Z.
+    // Published agreement: U from d(t_a)/dZ agrees to 1-6 %. Central differences in log Z.
     for b in BURSTS {
         // The derivative of the t_a fit is poorer within a few per cent of its ends (11.6 % at
         // Z = 0.054, 5-8 % above Z = 38), so the bulk of the range is checked:
@@ -324,7 +324,7 @@ fn scaling_law() {
 
 #[test]
 fn segment_joints_step_at_most_as_the_reference_says() {
-    // Reference README: joints are not perfectly continuous (up to about 1.7 % in impulse and
+    // The fits' segments are not perfectly continuous at their joints (up to about 1.7 % in impulse and
     // duration). Measured: at most 1.81 % (surface duration at Z = 1.01).
     let joints = [
         (Burst::FreeAir, 0.792),

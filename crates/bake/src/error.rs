@@ -160,12 +160,15 @@ pub enum BakeError {
         problem: String,
     },
     /// A file that cannot be written (nothing was replaced).
-    #[error("{}: {problem}", path.display())]
+    #[error("{}: {action}: {error}", path.display())]
     Write {
         /// The file or directory.
         path: PathBuf,
-        /// What failed.
-        problem: String,
+        /// What failed, such as `cannot write`.
+        action: &'static str,
+        /// The operating system's error.
+        #[source]
+        error: std::io::Error,
     },
     /// Standard output cannot be written.
     #[error("cannot write the output: {0}")]

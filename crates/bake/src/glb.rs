@@ -143,7 +143,7 @@ struct Writer {
 
 impl Writer {
     fn view(&mut self, bytes: &[u8], target: Option<u32>, stride: Option<usize>) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let mut v = Map::new();
@@ -382,7 +382,7 @@ impl Document {
             })
             .collect();
 
-        while w.bin.len() % 4 != 0 {
+        while !w.bin.len().is_multiple_of(4) {
             w.bin.push(0);
         }
         let mut root = Map::new();

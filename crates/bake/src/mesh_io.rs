@@ -121,9 +121,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BakeError> {
 /// # Errors
 /// [`BakeError::Write`] naming the file at fault.
 pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<(), BakeError> {
-    let fail = |path: &Path, problem: String| BakeError::Write {
+    let fail = |path: &Path, action, error| BakeError::Write {
         path: path.to_path_buf(),
-        problem,
+        action,
+        error,
     };
     let mut staged = Vec::with_capacity(files.len());
     for &(path, bytes) in files {
@@ -141,15 +142,15 @@ pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<(), BakeError> {
         }
         let mut tmp = builder
             .tempfile_in(dir)
-            .map_err(|e| fail(dir, format!("cannot create a temporary file: {e}")))?;
+            .map_err(|e| fail(dir, "cannot create a temporary file", e))?;
         tmp.write_all(bytes)
             .and_then(|()| tmp.as_file().sync_all())
-            .map_err(|e| fail(path, format!("cannot write: {e}")))?;
+            .map_err(|e| fail(path, "cannot write", e))?;
         staged.push((tmp, path));
     }
     for (tmp, path) in staged {
         tmp.persist(path)
-            .map_err(|e| fail(path, format!("cannot replace the file: {}", e.error)))?;
+            .map_err(|e| fail(path, "cannot replace the file", e.error))?;
     }
     Ok(())
 }

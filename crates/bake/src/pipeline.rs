@@ -30,7 +30,7 @@ use blast_core::panel::PanelGranularity;
 use blast_core::sim::{SimParams, World};
 use glam::{DQuat, DVec3, EulerRot};
 
-use crate::error::BakeError;
+use crate::error::{BakeError, SceneError};
 use crate::glb::{self, AlphaMode, Document, Material};
 use crate::mesh_io;
 use crate::scene::{BurstSpec, ExplosiveSpec, LoadedScene, ObjectSpec, ShapeSpec};
@@ -206,7 +206,13 @@ fn expand(scene: &LoadedScene) -> Vec<Instance<'_>> {
 }
 
 fn charge_of(scene: &LoadedScene) -> Result<Charge, BakeError> {
-    let c = &scene.scene.charges[0];
+    let Some(c) = scene.scene.charges.first() else {
+        return Err(SceneError::Invalid {
+            scene: scene.source.clone(),
+            problem: "the scene needs at least one [[charges]] entry".into(),
+        }
+        .into());
+    };
     let explosive = match &c.explosive {
         ExplosiveSpec::Factor(f) => Explosive::Custom(*f),
         ExplosiveSpec::Name(n) => match n.to_ascii_lowercase().as_str() {
@@ -340,6 +346,8 @@ pub fn simulate(
     overrides: &Overrides,
     mut progress: impl FnMut(f64),
 ) -> Result<Baked, BakeError> {
+    // A scene built or changed in code gets the same checks as one read from a file.
+    scene.check()?;
     let t0 = Instant::now();
     let mut timings = Timings::default();
     let sim_spec = &scene.scene.simulation;
@@ -520,15 +528,15 @@ pub fn simulate(
                 if *seen {
                     continue;
                 }
-                if let Some(id) = b.world_index {
-                    if let Ok(Some(at)) = world.loading_finished_at(id) {
-                        *seen = true;
-                        b.loading_finished = Some(at);
-                        b.speed_after_loading = world
-                            .body(id)
-                            .map(|r| r.linear_velocity().length())
-                            .unwrap_or(0.0);
-                    }
+                if let Some(id) = b.world_index
+                    && let Ok(Some(at)) = world.loading_finished_at(id)
+                {
+                    *seen = true;
+                    b.loading_finished = Some(at);
+                    b.speed_after_loading = world
+                        .body(id)
+                        .map(|r| r.linear_velocity().length())
+                        .unwrap_or(0.0);
                 }
             }
         }
@@ -667,17 +675,18 @@ pub fn write(
             scene: scene.source.clone(),
             error,
         })?;
-    std::fs::create_dir_all(out_dir).map_err(|e| BakeError::Write {
+    std::fs::create_dir_all(out_dir).map_err(|error| BakeError::Write {
         path: out_dir.to_path_buf(),
-        problem: format!("cannot create the output directory: {e}"),
+        action: "cannot create the output directory",
+        error,
     })?;
     let name = &scene.scene.name;
     let mut outputs: Vec<(PathBuf, &[u8])> =
         vec![(out_dir.join(format!("{name}.glb")), &glb_bytes)];
-    if scene.scene.output.pattern_png {
-        if let Some(png) = baked.panes.iter().find_map(|p| p.pattern_png.as_deref()) {
-            outputs.push((out_dir.join(format!("{name}-pattern.png")), png));
-        }
+    if scene.scene.output.pattern_png
+        && let Some(png) = baked.panes.iter().find_map(|p| p.pattern_png.as_deref())
+    {
+        outputs.push((out_dir.join(format!("{name}-pattern.png")), png));
     }
     for (file, bytes) in &extra {
         outputs.push((out_dir.join(file), bytes));

@@ -420,10 +420,28 @@ impl LoadedScene {
         })
     }
 
-    /// Checks values serde cannot: ranges, finiteness, duplicate names.
-    fn check(&self) -> Result<(), SceneError> {
+    /// Checks values serde cannot: ranges, finiteness, duplicate names, a scene name that is
+    /// a plain file name. [`Self::from_toml`] and [`Self::open`] call it; call it yourself on a
+    /// scene built or changed in code ([`crate::simulate`] does).
+    ///
+    /// # Errors
+    /// A [`SceneError::Invalid`] naming the field, its value and the accepted range.
+    pub fn check(&self) -> Result<(), SceneError> {
         let s = &self.scene;
         let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
+        // The name becomes `<name>.glb` in the output directory: a plain file stem only.
+        let plain = !s.name.is_empty()
+            && !s.name.starts_with('.')
+            && s.name.chars().all(|c| {
+                !c.is_control()
+                    && !matches!(c, '/' | '\\' | ':' | '*' | '?' | '"' | '<' | '>' | '|')
+            });
+        if !plain {
+            return self.fail(format!(
+                "name must be a plain file name (no path separators, not starting with '.'), got {:?}",
+                s.name
+            ));
+        }
         if s.charges.is_empty() {
             return self.fail("the scene needs at least one [[charges]] entry".into());
         }
@@ -443,12 +461,12 @@ impl LoadedScene {
                     c.mass
                 ));
             }
-            if let ExplosiveSpec::Factor(f) = c.explosive {
-                if !(f.is_finite() && f > 0.0) {
-                    return self.fail(format!(
-                        "charges[{i}].explosive factor must be > 0, got {f}"
-                    ));
-                }
+            if let ExplosiveSpec::Factor(f) = c.explosive
+                && !(f.is_finite() && f > 0.0)
+            {
+                return self.fail(format!(
+                    "charges[{i}].explosive factor must be > 0, got {f}"
+                ));
             }
         }
         let mut names = std::collections::BTreeSet::new();
@@ -460,12 +478,12 @@ impl LoadedScene {
             if !finite3(&o.position) || !finite3(&o.rotation_deg) {
                 return self.fail(format!("{at}: position and rotation_deg must be finite"));
             }
-            if let Some(d) = o.density {
-                if !(d.is_finite() && d > 0.0) {
-                    return self.fail(format!(
-                        "{at}: density must be a finite number > 0 kg/m^3, got {d}"
-                    ));
-                }
+            if let Some(d) = o.density
+                && !(d.is_finite() && d > 0.0)
+            {
+                return self.fail(format!(
+                    "{at}: density must be a finite number > 0 kg/m^3, got {d}"
+                ));
             }
             let positive = |what: &str, v: f64| -> Result<(), SceneError> {
                 if v.is_finite() && v > 0.0 {
@@ -657,5 +675,28 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("missing/file.toml"), "{e}");
+    }
+
+    #[test]
+    fn a_scene_name_cannot_leave_the_output_directory() {
+        let body = "[[charges]]\nposition=[0,0,3]\nmass=1\n[[objects]]\nname='a'\nshape={kind='box',size=[1,1,1]}\n";
+        for name in ["../up", "/abs", "a/b", "a\\\\b", "", ".hidden", "c:d"] {
+            let text = format!("name = {name:?}\n{body}");
+            let e = LoadedScene::from_toml(&text, "x.toml", Path::new("."))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("plain file name"), "{name:?}: {e}");
+        }
+        let ok = LoadedScene::from_toml(
+            &format!("name = \"my-window_2\"\n{body}"),
+            "x.toml",
+            Path::new("."),
+        );
+        assert!(ok.is_ok(), "{ok:?}");
+        // A scene changed in code is checked again before it is simulated.
+        let mut scene = ok.unwrap();
+        scene.scene.name = "../escape".into();
+        let e = crate::simulate(&scene, &crate::Overrides::default(), |_| {}).unwrap_err();
+        assert!(e.to_string().contains("plain file name"), "{e}");
     }
 }

@@ -18,7 +18,6 @@ use blast_core::mesh::{MassProperties, Mesh};
 use glam::{DMat3, DVec2, DVec3};
 
 use crate::geom::cross;
-use crate::outline::signed_area;
 
 /// Which material a triangle uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -223,11 +222,6 @@ pub fn mesh_volume(mesh: &ShardMesh) -> f64 {
         v6 += a.dot(b.cross(c));
     }
     v6 / 6.0
-}
-
-/// The signed area of a polygon, re-exported for shard consumers.
-pub fn polygon_area(polygon: &[DVec2]) -> f64 {
-    signed_area(polygon)
 }
 
 #[cfg(test)]

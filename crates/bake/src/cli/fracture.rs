@@ -212,10 +212,10 @@ impl FractureArgs {
             ("--png", &self.png),
             ("--svg", &self.svg),
         ] {
-            if let Some(p) = p {
-                if p.file_name().is_none() {
-                    return Err(BakeError::argument(arg, p.display(), "a file path"));
-                }
+            if let Some(p) = p
+                && p.file_name().is_none()
+            {
+                return Err(BakeError::argument(arg, p.display(), "a file path"));
             }
         }
         Ok(Checked {

@@ -66,23 +66,23 @@ impl BakeArgs {
             }
             return Ok(());
         }
-        if let Some(fps) = self.fps {
-            if !(fps.is_finite() && (1.0..=1000.0).contains(&fps)) {
-                return Err(BakeError::argument(
-                    "--fps",
-                    fps,
-                    "a number of frames per second in [1, 1000]",
-                ));
-            }
+        if let Some(fps) = self.fps
+            && !(fps.is_finite() && (1.0..=1000.0).contains(&fps))
+        {
+            return Err(BakeError::argument(
+                "--fps",
+                fps,
+                "a number of frames per second in [1, 1000]",
+            ));
         }
-        if let Some(d) = self.duration {
-            if !(d.is_finite() && d > 0.0 && d <= 60.0) {
-                return Err(BakeError::argument(
-                    "--duration",
-                    d,
-                    "a number of seconds in (0, 60]",
-                ));
-            }
+        if let Some(d) = self.duration
+            && !(d.is_finite() && d > 0.0 && d <= 60.0)
+        {
+            return Err(BakeError::argument(
+                "--duration",
+                d,
+                "a number of seconds in (0, 60]",
+            ));
         }
         let view = View::from_name(&self.view).ok_or_else(|| {
             BakeError::argument("--view", &self.view, "front, side, back or perspective")

@@ -84,9 +84,16 @@ impl BlastLoader {
                 });
             }
         }
-        let result = struck
-            .iter()
-            .try_for_each(|&(slot, panel, time)| self.activate(slot, panel, time, poses));
+        // Every struck panel is activated or retired, even after one fails, so that the loader
+        // stays consistent; the first error is returned once the step is complete.
+        let mut result = Ok(());
+        for &(slot, panel, time) in &struck {
+            if let Err(e) = self.activate(slot, panel, time, poses) {
+                if result.is_ok() {
+                    result = Err(e);
+                }
+            }
+        }
         self.struck_scratch = struck;
         result
     }
@@ -148,13 +155,19 @@ impl BlastLoader {
             }
         };
         let shadowed = self.params.occlusion && self.occluded(si, centre, poses);
-        let strike = panel_pulse(&self.charge, &self.params, centre, normal, s, shadowed)?;
+        let pulse = panel_pulse(&self.charge, &self.params, centre, normal, s, shadowed);
         let Some(b) = self.slots[si].body.as_mut() else {
             return Ok(());
         };
         b.front_half_size.get_or_insert(s);
         b.queued -= 1;
         b.first_strike.get_or_insert(time);
+        // A panel whose pulse cannot be computed (its centre on the charge) is retired without
+        // load, like one that faces away; the step reports the error.
+        let (strike, error) = match pulse {
+            Ok(strike) => (strike, None),
+            Err(e) => (None, Some(e)),
+        };
         match strike {
             Some(mut st) => {
                 st.time = time;
@@ -173,6 +186,6 @@ impl BlastLoader {
                 }
             }
         }
-        Ok(())
+        error.map_or(Ok(()), Err)
     }
 }

@@ -592,7 +592,9 @@ impl BlastLoader {
     /// [`BlastError::InvalidParameter`] for a `dt` that is not finite and > 0;
     /// [`BlastError::InvalidPose`] for a non-finite pose (naming the body);
     /// [`BlastError::InvalidParameter`] `"panel_distance_m"` for a panel struck at the charge
-    /// centre. Nothing is advanced after an invalid `dt` or pose.
+    /// centre. Nothing is advanced after an invalid `dt` or pose; a panel at the charge centre
+    /// is retired without load and the step completes (the loader stays usable and every
+    /// other panel is loaded as usual).
     pub fn step(
         &mut self,
         dt: f64,
@@ -603,10 +605,12 @@ impl BlastLoader {
         let mut scratch = core::mem::take(&mut self.pose_scratch);
         let result = self.gather_poses(&mut poses, &mut scratch).and_then(|()| {
             let t1 = self.time + dt;
-            self.strike(self.time, t1, &scratch)?;
+            // A panel that cannot be struck is retired and the step still completes, so that
+            // the loader stays usable after the error.
+            let struck = self.strike(self.time, t1, &scratch);
             self.integrate(t1);
             self.time = t1;
-            Ok(())
+            struck
         });
         out.clear();
         for (i, slot) in self.slots.iter_mut().enumerate() {

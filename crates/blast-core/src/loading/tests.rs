@@ -281,3 +281,69 @@ fn only_loaded_bodies_are_listed() {
     assert_eq!(out.len(), 1);
     assert_eq!(out[0].0, a);
 }
+
+#[test]
+fn a_panel_on_the_charge_is_an_error_that_leaves_the_loader_usable() {
+    // A 0.2 m cube whose bottom face's centre is on the charge when it is struck, and a brick
+    // elsewhere.
+    let cube = shape(
+        &Mesh::cuboid(DVec3::splat(0.2)).unwrap(),
+        PanelGranularity::MERGE_COPLANAR,
+    );
+    let cube_pose = Pose::new(DVec3::new(0.0, 0.0, 0.1), DQuat::IDENTITY);
+    // The charge exactly at the bottom panel's centre, as the loader computes it.
+    let bottom = cube
+        .panels
+        .iter()
+        .find(|p| p.normal.z < -0.9)
+        .expect("a bottom face");
+    let at = cube_pose.transform_point(bottom.centre);
+    let charge = Charge::new(at, 1.0, Burst::FreeAir).unwrap();
+    let run = |with_cube: bool| {
+        // No occlusion: the cube would shadow the brick, which is not what this is about.
+        let params = LoadingParams {
+            occlusion: false,
+            ..LoadingParams::DEFAULT
+        };
+        let mut loader = BlastLoader::new(charge, params).unwrap();
+        let brick_pose = poses()[1];
+        let b = loader.add_body(brick(), &brick_pose).unwrap();
+        // Added where its bottom faces the charge, then moved (by the engine) onto it.
+        let added = Pose::new(cube_pose.position + DVec3::Z, DQuat::IDENTITY);
+        let c = with_cube.then(|| loader.add_body(cube.clone(), &added).unwrap());
+        let (mut errors, mut total, mut out) = (0, DVec3::ZERO, Vec::new());
+        for _ in 0..20_000 {
+            let result = loader.step(
+                1e-5,
+                |h| if h == b { brick_pose } else { cube_pose },
+                &mut out,
+            );
+            if let Err(e) = result {
+                assert!(e.to_string().contains("panel_distance_m"), "{e}");
+                errors += 1;
+            }
+            total += out
+                .iter()
+                .filter(|(h, _)| *h == b)
+                .map(|(_, l)| l.impulse)
+                .sum::<DVec3>();
+            if loader.all_finished() {
+                break;
+            }
+        }
+        assert!(loader.all_finished(), "the loader must finish");
+        if let Some(c) = c {
+            assert_eq!(errors, 1, "one panel on the charge, one error");
+            // The cube's other faces were loaded: it finished with a record of its strike.
+            assert!(loader.status(c).is_ok());
+        }
+        total
+    };
+    // The brick's impulse is the same to the bit with or without the broken cube.
+    let (with, without) = (run(true), run(false));
+    assert_eq!(
+        with.to_array().map(f64::to_bits),
+        without.to_array().map(f64::to_bits)
+    );
+    assert!(with.length() > 0.0);
+}

@@ -120,10 +120,11 @@ impl BlastMode {
                     .text("Damping (x air resistance)"),
             );
             ui.add(egui::Slider::new(&mut k.gravity, 0.0..=30.0).text("Gravity (m/s²)"));
-            if *k != before && !self.animated {
-                if let Some(doc) = self.doc.as_deref().cloned() {
-                    self.show(doc, false);
-                }
+            if *k != before
+                && !self.animated
+                && let Some(doc) = self.doc.as_deref().cloned()
+            {
+                self.show(doc, false);
             }
             let label = if self.busy() {
                 format!("Simulating… {}%", self.progress())
@@ -259,15 +260,15 @@ impl BlastMode {
             }
         }
         let aspect = rect.width().max(1.0) / rect.height().max(1.0);
-        if response.clicked() {
-            if let (Some(pos), Some(m)) = (response.interact_pointer_pos(), &self.model) {
-                let ndc = [
-                    (pos.x - rect.left()) / rect.width() * 2.0 - 1.0,
-                    1.0 - (pos.y - rect.top()) / rect.height() * 2.0,
-                ];
-                let (o, d) = cam.ray(ndc, aspect);
-                self.selected = m.pick(o, d, self.time);
-            }
+        if response.clicked()
+            && let (Some(pos), Some(m)) = (response.interact_pointer_pos(), &self.model)
+        {
+            let ndc = [
+                (pos.x - rect.left()) / rect.width() * 2.0 - 1.0,
+                1.0 - (pos.y - rect.top()) / rect.height() * 2.0,
+            ];
+            let (o, d) = cam.ray(ndc, aspect);
+            self.selected = m.pick(o, d, self.time);
         }
         let Some(model) = self.model.clone() else {
             return;
