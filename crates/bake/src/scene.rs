@@ -222,10 +222,23 @@ fn default_wiggle() -> f64 {
     20.0
 }
 
+/// The look of a crack pattern, whatever sets its size: the fields of a [`FractureSpec`] that
+/// become the fracture crate's [`FractureParams`](fracture::FractureParams) of the same names.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PatternShape {
+    /// Angle between the two children of a fork, degrees.
+    pub branch_angle_deg: f64,
+    /// Random variation of the branch angle, degrees.
+    pub angle_variation_deg: f64,
+    /// Probability that a straight extension wiggles.
+    pub wiggle_probability: f64,
+    /// Largest wiggle, degrees.
+    pub wiggle_angle_deg: f64,
+}
+
 impl FractureSpec {
-    /// The pattern's angles and wiggle, `(branch_angle_deg, angle_variation_deg,
-    /// wiggle_probability, wiggle_angle_deg)`; `None` for [`FractureSpec::None`].
-    pub fn pattern_shape(&self) -> Option<(f64, f64, f64, f64)> {
+    /// The pattern's angles and wiggle; `None` for [`FractureSpec::None`].
+    pub fn pattern_shape(&self) -> Option<PatternShape> {
         match *self {
             Self::None => None,
             Self::Coupled {
@@ -241,12 +254,12 @@ impl FractureSpec {
                 wiggle_probability,
                 wiggle_angle_deg,
                 ..
-            } => Some((
+            } => Some(PatternShape {
                 branch_angle_deg,
                 angle_variation_deg,
                 wiggle_probability,
                 wiggle_angle_deg,
-            )),
+            }),
         }
     }
 
@@ -548,7 +561,14 @@ impl LoadedScene {
                     }
                     _ => {}
                 }
-                let (b, v, p, w) = f.pattern_shape().unwrap_or((35.0, 0.0, 0.0, 0.0));
+                let (b, v, p, w) = f.pattern_shape().map_or((35.0, 0.0, 0.0, 0.0), |s| {
+                    (
+                        s.branch_angle_deg,
+                        s.angle_variation_deg,
+                        s.wiggle_probability,
+                        s.wiggle_angle_deg,
+                    )
+                });
                 if !(b.is_finite() && b > 0.0 && b < 180.0) {
                     return self.fail(format!(
                         "{at}: fracture.branch_angle_deg must be in (0, 180), got {b}"

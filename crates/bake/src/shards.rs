@@ -118,7 +118,7 @@ pub(crate) fn fracture_pane(
         fragments: 1,
         pattern_png: None,
     };
-    let Some((branch, variation, wiggle_p, wiggle)) = fracture_spec.pattern_shape() else {
+    let Some(shape) = fracture_spec.pattern_shape() else {
         let load =
             coupling::pane_load(job.charge, job.pose, width, height, thickness).map_err(blast)?;
         report.peak_pressure = load.peak_pressure;
@@ -179,10 +179,10 @@ pub(crate) fn fracture_pane(
     let params = FractureParams {
         crack_length,
         origins: vec![origin],
-        branch_angle_deg: branch,
-        angle_variation_deg: variation,
-        wiggle_probability: wiggle_p,
-        wiggle_angle_deg: wiggle,
+        branch_angle_deg: shape.branch_angle_deg,
+        angle_variation_deg: shape.angle_variation_deg,
+        wiggle_probability: shape.wiggle_probability,
+        wiggle_angle_deg: shape.wiggle_angle_deg,
         grid_resolution: GRID,
         seed: job.seed,
         ..FractureParams::DEFAULT
@@ -210,7 +210,7 @@ pub(crate) fn fracture_pane(
         .map(|s| s.triangles.clone())
         .collect();
     report.pattern_png = PatternDrawing::new(&shattered.pattern, &fragments, &triangles)
-        .png()
+        .and_then(|d| d.png())
         .ok();
 
     let corner = DVec2::new(0.5 * width, 0.5 * height);

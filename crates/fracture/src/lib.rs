@@ -104,7 +104,9 @@
 //! One of `std` and `libm` is required. The crate re-exports the versions of [`glam`] and
 //! [`blast_core`] its API uses.
 #![cfg_attr(not(feature = "std"), no_std)]
-#![deny(rustdoc::broken_intra_doc_links)]
+// The front page links to `shatter` and `triangulate`, which need the `triangulation` feature.
+#![cfg_attr(feature = "triangulation", deny(rustdoc::broken_intra_doc_links))]
+#![cfg_attr(not(feature = "triangulation"), allow(rustdoc::broken_intra_doc_links))]
 
 extern crate alloc;
 

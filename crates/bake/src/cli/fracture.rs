@@ -23,16 +23,13 @@
 //! partial behind.
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
-use fracture::shatter::ShatterError;
-use fracture::triangulate::Triangulator;
-use fracture::{ForkChoice, FractureParams, Fracturer, Outline};
+use fracture::{ForkChoice, FractureParams, Outline};
 use glam::DVec2;
 
 use crate::error::BakeError;
 use crate::mesh_io::write_all_atomic;
-use crate::pattern::PatternDrawing;
+use crate::pattern::Grown;
 
 /// Arguments of `bake fracture`. Values are taken as text and checked here, so that every
 /// refusal names the argument and the accepted range.
@@ -252,35 +249,18 @@ impl FractureArgs {
                 &e.to_string(),
             )
         })?;
-        let t0 = Instant::now();
-        let mut engine = Fracturer::new();
-        let pattern = engine
-            .grow(&outline, &c.params)
-            .map_err(|e| BakeError::Pattern(e.into()))?;
-        let t1 = Instant::now();
-        let fragments = engine.fragments(&pattern);
-        let t2 = Instant::now();
-        let mut triangles = Vec::with_capacity(fragments.len());
-        let mut triangulator = Triangulator::new();
-        for (fragment, f) in fragments.iter().enumerate() {
-            let mut tris = Vec::with_capacity(f.polygon.len().saturating_sub(2));
-            triangulator
-                .triangulate_into(&f.polygon, &mut tris)
-                .map_err(|error| {
-                    BakeError::Pattern(ShatterError::Triangulation { fragment, error })
-                })?;
-            triangles.push(tris);
-        }
-        let t3 = Instant::now();
-        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        let grown = Grown::new(&outline, &c.params).map_err(BakeError::Pattern)?;
+        let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+        let [grow, extract, triangulate] = grown.timings;
         eprintln!(
             "fracture: grown in {:.2} ms, fragments in {:.2} ms, triangulated in {:.2} ms",
-            ms(t0, t1),
-            ms(t1, t2),
-            ms(t2, t3)
+            ms(grow),
+            ms(extract),
+            ms(triangulate)
         );
+        let (pattern, fragments) = (&grown.pattern, &grown.fragments);
         let stats = pattern.stats();
-        let drawing = PatternDrawing::new(&pattern, &fragments, &triangles);
+        let drawing = grown.drawing();
         let mut files: Vec<(&Path, Vec<u8>)> = Vec::new();
         if let Some(p) = &self.json {
             files.push((p, drawing.json().into_bytes()));

@@ -45,12 +45,12 @@ struct Canvas {
 
 impl Canvas {
     fn new(d: &PatternDrawing<'_>) -> Self {
-        let scale = LONG_SIDE_PX / d.width.max(d.height);
+        let scale = LONG_SIDE_PX / d.size.x.max(d.size.y);
         Self {
-            w: (d.width * scale + 2.0 * MARGIN_PX).round() as usize,
-            h: (d.height * scale + 2.0 * MARGIN_PX).round() as usize,
+            w: (d.size.x * scale + 2.0 * MARGIN_PX).round() as usize,
+            h: (d.size.y * scale + 2.0 * MARGIN_PX).round() as usize,
             scale,
-            height_m: d.height,
+            height_m: d.size.y,
         }
     }
 

@@ -19,50 +19,131 @@
 //! Numbers are printed with Rust's shortest round-trip formatting.
 
 use std::fmt::Write as _;
+use std::time::{Duration, Instant};
 
-use fracture::{Crack, CrackPattern, Fragment};
+use fracture::shatter::ShatterError;
+use fracture::triangulate::Triangulator;
+use fracture::{Crack, CrackPattern, FractureParams, Fracturer, Fragment, Outline};
 use glam::DVec2;
 
 use crate::error::BakeError;
 
+/// A pattern grown, its fragments found and triangulated: what the pattern files show.
+/// `bake fracture` and the viewer's export both start here.
+#[derive(Clone, Debug)]
+pub struct Grown {
+    /// The crack pattern.
+    pub pattern: CrackPattern,
+    /// Its fragments.
+    pub fragments: Vec<Fragment>,
+    /// Each fragment's triangles, parallel to `fragments`.
+    pub triangles: Vec<Vec<[u32; 3]>>,
+    /// Wall time of growth, fragment extraction and triangulation.
+    pub timings: [Duration; 3],
+}
+
+impl Grown {
+    /// Grows `params` in `outline`, extracts the fragments and triangulates them.
+    ///
+    /// # Errors
+    /// [`ShatterError::Fracture`] for a parameter out of range or an origin outside the
+    /// outline, [`ShatterError::Triangulation`] naming the fragment that cannot be
+    /// triangulated.
+    pub fn new(outline: &Outline, params: &FractureParams) -> Result<Self, ShatterError> {
+        let t0 = Instant::now();
+        let mut engine = Fracturer::new();
+        let pattern = engine.grow(outline, params)?;
+        let t1 = Instant::now();
+        let fragments = engine.fragments(&pattern);
+        let t2 = Instant::now();
+        let mut triangles = Vec::with_capacity(fragments.len());
+        let mut triangulator = Triangulator::new();
+        for (fragment, f) in fragments.iter().enumerate() {
+            let mut tris = Vec::with_capacity(f.polygon.len().saturating_sub(2));
+            triangulator
+                .triangulate_into(&f.polygon, &mut tris)
+                .map_err(|error| ShatterError::Triangulation { fragment, error })?;
+            triangles.push(tris);
+        }
+        let t3 = Instant::now();
+        Ok(Self {
+            pattern,
+            fragments,
+            triangles,
+            timings: [t1 - t0, t2 - t1, t3 - t2],
+        })
+    }
+
+    /// The drawing of the pattern.
+    pub fn drawing(&self) -> PatternDrawing<'_> {
+        PatternDrawing {
+            outline: self.pattern.outline().points(),
+            fragments: &self.fragments,
+            triangles: &self.triangles,
+            cracks: self.pattern.cracks(),
+            size: bounds_size(&self.pattern),
+            rounds: self.pattern.stats().rounds,
+        }
+    }
+}
+
+fn bounds_size(pattern: &CrackPattern) -> DVec2 {
+    let (lo, hi) = pattern.outline().bounds();
+    DVec2::new(hi.x - lo.x, hi.y - lo.y)
+}
+
 mod draw;
 
-/// A crack pattern with its fragments and their triangles, ready to be written.
+/// A crack pattern with its fragments and their triangles, ready to be written: from
+/// [`Grown::drawing`] or [`PatternDrawing::new`], which check that the triangles fit.
 #[derive(Clone, Copy, Debug)]
 pub struct PatternDrawing<'a> {
-    /// The pane's outline, counter-clockwise, m.
-    pub outline: &'a [DVec2],
-    /// The fragments.
-    pub fragments: &'a [Fragment],
-    /// Each fragment's triangles (indices into its own polygon), parallel to `fragments`.
-    pub triangles: &'a [Vec<[u32; 3]>],
-    /// The crack segments.
-    pub cracks: &'a [Crack],
-    /// Width of the drawn area (the outline's bounding box), m.
-    pub width: f64,
-    /// Height of the drawn area, m.
-    pub height: f64,
-    /// Growth rounds, for the JSON's `stats`.
-    pub rounds: u32,
+    outline: &'a [DVec2],
+    fragments: &'a [Fragment],
+    triangles: &'a [Vec<[u32; 3]>],
+    cracks: &'a [Crack],
+    /// Width and height of the drawn area (the outline's bounding box), m.
+    size: DVec2,
+    rounds: u32,
 }
 
 impl<'a> PatternDrawing<'a> {
-    /// The drawing of `pattern` with its `fragments` and their `triangles` (parallel slices).
+    /// The drawing of `pattern` with its `fragments` and their `triangles` (parallel slices,
+    /// each triangle indexing its own fragment's polygon).
+    ///
+    /// # Errors
+    /// [`BakeError::Argument`] when the slices differ in length or a triangle indexes past its
+    /// polygon.
     pub fn new(
         pattern: &'a CrackPattern,
         fragments: &'a [Fragment],
         triangles: &'a [Vec<[u32; 3]>],
-    ) -> Self {
-        let (lo, hi) = pattern.outline().bounds();
-        Self {
+    ) -> Result<Self, BakeError> {
+        if fragments.len() != triangles.len() {
+            return Err(BakeError::argument(
+                "triangles",
+                format!("{} lists", triangles.len()),
+                &format!("one list per fragment ({})", fragments.len()),
+            ));
+        }
+        for (k, (f, tris)) in fragments.iter().zip(triangles).enumerate() {
+            let n = f.polygon.len();
+            if let Some(t) = tris.iter().find(|t| t.iter().any(|&i| i as usize >= n)) {
+                return Err(BakeError::argument(
+                    &format!("triangles[{k}]"),
+                    format!("{t:?}"),
+                    &format!("indices below the fragment's {n} vertices"),
+                ));
+            }
+        }
+        Ok(Self {
             outline: pattern.outline().points(),
             fragments,
             triangles,
             cracks: pattern.cracks(),
-            width: hi.x - lo.x,
-            height: hi.y - lo.y,
+            size: bounds_size(pattern),
             rounds: pattern.stats().rounds,
-        }
+        })
     }
 
     /// The PNG bytes: 1024 pixels along the longer side, plus a margin.
@@ -134,5 +215,44 @@ impl<'a> PatternDrawing<'a> {
             self.rounds
         );
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grown() -> Grown {
+        let outline = Outline::rectangle(1.0, 0.5).unwrap();
+        let params = FractureParams {
+            crack_length: 0.1,
+            origins: vec![DVec2::new(0.5, 0.25)],
+            grid_resolution: 256,
+            ..FractureParams::DEFAULT
+        };
+        Grown::new(&outline, &params).unwrap()
+    }
+
+    #[test]
+    fn the_drawing_of_grown_and_of_new_are_the_same_bytes() {
+        let g = grown();
+        let d = PatternDrawing::new(&g.pattern, &g.fragments, &g.triangles).unwrap();
+        assert_eq!(d.json(), g.drawing().json());
+        assert_eq!(d.svg(), g.drawing().svg());
+        assert_eq!(d.png().unwrap(), g.drawing().png().unwrap());
+        let v: serde_json::Value = serde_json::from_str(&d.json()).unwrap();
+        assert_eq!(v["fragments"].as_array().unwrap().len(), g.fragments.len());
+    }
+
+    #[test]
+    fn triangles_that_do_not_fit_are_an_error_not_a_panic() {
+        let g = grown();
+        let short = &g.triangles[..g.triangles.len() - 1];
+        let e = PatternDrawing::new(&g.pattern, &g.fragments, short).unwrap_err();
+        assert!(e.to_string().contains("one list per fragment"), "{e}");
+        let mut bad = g.triangles.clone();
+        bad[0][0] = [0, 1, 9999];
+        let e = PatternDrawing::new(&g.pattern, &g.fragments, &bad).unwrap_err();
+        assert!(e.to_string().contains("triangles[0]"), "{e}");
     }
 }

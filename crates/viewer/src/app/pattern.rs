@@ -261,21 +261,9 @@ pub fn export(
     }
     let outline = Outline::rectangle(settings.width, settings.height)
         .map_err(|e| format!("pane outline: {e}"))?;
-    let mut engine = fracture::Fracturer::new();
-    let pattern = engine
-        .grow(&outline, &settings.params())
-        .map_err(|e| e.to_string())?;
-    let fragments = engine.fragments(&pattern);
-    let mut triangulator = fracture::triangulate::Triangulator::new();
-    let mut triangles = Vec::with_capacity(fragments.len());
-    for f in &fragments {
-        let mut t = Vec::new();
-        triangulator
-            .triangulate_into(&f.polygon, &mut t)
-            .map_err(|e| format!("triangulation failed: {e}"))?;
-        triangles.push(t);
-    }
-    let drawing = bake::pattern::PatternDrawing::new(&pattern, &fragments, &triangles);
+    let grown =
+        bake::pattern::Grown::new(&outline, &settings.params()).map_err(|e| e.to_string())?;
+    let drawing = grown.drawing();
     let bytes = match format {
         ExportFormat::Png => drawing.png().map_err(|e| e.to_string())?,
         ExportFormat::Svg => drawing.svg().into_bytes(),
