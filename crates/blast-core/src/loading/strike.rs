@@ -32,6 +32,23 @@ pub struct PanelStrike {
     pub shadowed: bool,
 }
 
+/// The normalised waveform of `shape` for a pulse of `peak` Pa, positive-phase `duration` s and
+/// `impulse` Pa·s (the period-preserving triangle takes the duration alone).
+fn waveform(
+    shape: PulseShape,
+    peak: f64,
+    duration: f64,
+    impulse: f64,
+) -> Result<Waveform, BlastError> {
+    match shape {
+        PulseShape::TriangularPeriod => Ok(Waveform::Triangular { duration }),
+        PulseShape::TriangularImpulse => Waveform::triangular_impulse_preserving(peak, impulse),
+        PulseShape::Friedlander { negative_phase } => {
+            Waveform::friedlander_fitted(peak, duration, impulse, negative_phase)
+        }
+    }
+}
+
 /// The pulse for a panel at world `centre` with outward world `normal`, on a body of front
 /// half-size `front_half_size` (m); `None` if the panel faces away from the charge. The strike
 /// time in the result is the curves' arrival time (the loader overwrites it with its own).
@@ -67,20 +84,12 @@ pub fn panel_pulse(
         reflection_coefficient(alpha, ps, bp.reflected_overpressure / ps)
     };
     let drag = params.drag_coefficient * bp.dynamic_pressure * cos_incidence * cos_incidence;
-    let side_on_wave = match params.pulse_shape {
-        PulseShape::TriangularPeriod => Waveform::Triangular {
-            duration: bp.positive_duration,
-        },
-        PulseShape::TriangularImpulse => {
-            Waveform::triangular_impulse_preserving(ps, bp.side_on_impulse)?
-        }
-        PulseShape::Friedlander { negative_phase } => Waveform::friedlander_fitted(
-            ps,
-            bp.positive_duration,
-            bp.side_on_impulse,
-            negative_phase,
-        )?,
-    };
+    let side_on_wave = waveform(
+        params.pulse_shape,
+        ps,
+        bp.positive_duration,
+        bp.side_on_impulse,
+    )?;
     let mut clearing_time = 0.0;
     let mut pulse = match params.model {
         LoadingModel::QuasiStatic => Pulse::from_waveform(drag, &side_on_wave)?,
@@ -90,18 +99,12 @@ pub fn panel_pulse(
         }
         LoadingModel::Translatory => {
             let pr = bp.reflected_overpressure;
-            let wave = match params.pulse_shape {
-                PulseShape::TriangularPeriod => side_on_wave,
-                PulseShape::TriangularImpulse => {
-                    Waveform::triangular_impulse_preserving(pr, bp.reflected_impulse)?
-                }
-                PulseShape::Friedlander { negative_phase } => Waveform::friedlander_fitted(
-                    pr,
-                    bp.positive_duration,
-                    bp.reflected_impulse,
-                    negative_phase,
-                )?,
-            };
+            let wave = waveform(
+                params.pulse_shape,
+                pr,
+                bp.positive_duration,
+                bp.reflected_impulse,
+            )?;
             Pulse::from_waveform(cr * ps, &wave)?
         }
     };
