@@ -63,16 +63,14 @@ pub enum BakeError {
     #[error(transparent)]
     Scene(#[from] SceneError),
     /// The scene has an explosive the bake does not know.
-    #[error(
-        "{scene}: charges[{index}].explosive: unknown explosive '{name}' (known: tnt, c4, comp-b, petn, pentolite, h6, tritonal, anfo, or a TNT-equivalence factor)"
-    )]
+    #[error("{scene}: charges[{index}].explosive: {error}")]
     UnknownExplosive {
         /// The scene.
         scene: String,
         /// Which charge.
         index: usize,
-        /// The name given.
-        name: String,
+        /// The name given, and the names that would have been accepted.
+        error: blast_core::explosive::UnknownExplosive,
     },
     /// More charges than the simulation takes.
     #[error("{scene}: the simulation takes one charge; this scene has {count}")]

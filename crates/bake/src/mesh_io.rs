@@ -25,11 +25,32 @@ pub struct TriMesh {
 /// [`BakeError::MeshFile`] naming the file: unreadable, not glTF, no triangles, non-finite
 /// positions.
 pub fn load_gltf(path: &Path, scale: f64) -> Result<TriMesh, BakeError> {
+    let imported = gltf::import(path);
+    triangles_of(imported, path, scale)
+}
+
+/// [`load_gltf`] for a `.glb` or `.gltf` file already in memory, such as one received over a
+/// network or embedded in a binary; `name` names it in errors. Buffers and images must be
+/// inside the file (the GLB binary chunk or `data:` URIs): there is no directory to resolve
+/// other URIs against.
+///
+/// # Errors
+/// As [`load_gltf`], naming `name`.
+pub fn load_gltf_slice(bytes: &[u8], name: &Path, scale: f64) -> Result<TriMesh, BakeError> {
+    triangles_of(gltf::import_slice(bytes), name, scale)
+}
+
+/// The welded triangles of an imported glTF file (see [`load_gltf`]).
+fn triangles_of(
+    imported: gltf::Result<(gltf::Document, Vec<gltf::buffer::Data>, Vec<gltf::image::Data>)>,
+    path: &Path,
+    scale: f64,
+) -> Result<TriMesh, BakeError> {
     let fail = |problem: String| BakeError::MeshFile {
         path: path.to_path_buf(),
         problem,
     };
-    let (doc, buffers, _) = gltf::import(path)
+    let (doc, buffers, _) = imported
         .map_err(|e| fail(format!("cannot read glTF: {}", first_line(&e.to_string()))))?;
     let scene = doc
         .default_scene()

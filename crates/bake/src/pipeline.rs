@@ -23,7 +23,6 @@ use std::time::Instant;
 
 use blast_core::body::Pose;
 use blast_core::curves::{Burst, Charge};
-use blast_core::explosive::Explosive;
 use blast_core::loading::BodyShape;
 use blast_core::mesh::{MassProperties, Mesh};
 use blast_core::panel::PanelGranularity;
@@ -33,7 +32,7 @@ use glam::{DQuat, DVec3, EulerRot};
 use crate::error::{BakeError, SceneError};
 use crate::glb::{self, AlphaMode, Document, Material};
 use crate::mesh_io;
-use crate::scene::{BurstSpec, ExplosiveSpec, LoadedScene, ObjectSpec, ShapeSpec};
+use crate::scene::{BurstSpec, LoadedScene, ObjectSpec, ShapeSpec};
 use crate::shards::{PaneJob, PaneReport, fracture_pane};
 
 /// Settings of [`simulate`] that override the scene's own.
@@ -64,6 +63,13 @@ fn material_index(name: &str) -> Option<usize> {
     MATERIALS.iter().position(|m| m.0 == name)
 }
 
+/// The bake's material called `name` (`glass`, `brick`, `concrete`, `frame`, `wood`, `steel`
+/// or `glass-interior`, the shards' broken edges), as it writes it into the glTF.
+pub fn material(name: &str) -> Option<Material> {
+    materials().into_iter().find(|m| m.name == name)
+}
+
+/// Every material the bake writes, in the order of [`Baked::materials`].
 fn materials() -> Vec<Material> {
     let mut out: Vec<Material> = MATERIALS
         .iter()
@@ -165,6 +171,61 @@ struct Instance<'a> {
     front_half_size: Option<f64>,
 }
 
+/// The index in [`materials`] of the instance's material (default: glass for panes, concrete
+/// otherwise).
+fn material_of(scene: &LoadedScene, inst: &Instance<'_>) -> Result<usize, BakeError> {
+    let spec = inst.spec;
+    let name = spec.material.as_deref().unwrap_or(match spec.shape {
+        ShapeSpec::Pane { .. } => "glass",
+        _ => "concrete",
+    });
+    material_index(name).ok_or_else(|| BakeError::UnknownMaterial {
+        scene: scene.source.clone(),
+        object: inst.name.clone(),
+        material: name.into(),
+        known: MATERIALS.iter().map(|m| m.0).collect::<Vec<_>>().join(", "),
+    })
+}
+
+/// The scene at rest, before any simulation, as a document: one node per object (per copy of
+/// an array), panes whole, with the materials and render meshes the bake writes. The viewer
+/// shows this as its preview, so that what it shows before Simulate is what the bake starts
+/// from.
+///
+/// # Errors
+/// A [`BakeError`] for a scene that fails its checks, an unknown material or an unreadable
+/// glTF mesh.
+pub fn rest_document(scene: &LoadedScene) -> Result<Document, BakeError> {
+    scene.check()?;
+    let mut doc = Document {
+        materials: materials(),
+        ..Document::default()
+    };
+    let mut mesh_keys: Vec<String> = Vec::new();
+    for inst in &expand(scene) {
+        let spec = inst.spec;
+        let material = material_of(scene, inst)?;
+        let key = format!("{:?}|{material}", spec.shape);
+        let mesh = match mesh_keys.iter().position(|k| *k == key) {
+            Some(i) => i,
+            None => {
+                let closed = object_mesh(scene, spec)?;
+                doc.meshes
+                    .push(flat_render_mesh(&spec.name, &closed, material));
+                mesh_keys.push(key);
+                doc.meshes.len() - 1
+            }
+        };
+        doc.nodes.push(glb::Node {
+            name: inst.name.clone(),
+            mesh: Some(mesh),
+            translation: inst.pose.position.as_vec3().to_array(),
+            rotation: inst.pose.rotation.as_quat().normalize().to_array(),
+        });
+    }
+    Ok(doc)
+}
+
 fn expand(scene: &LoadedScene) -> Vec<Instance<'_>> {
     let mut out = Vec::new();
     for o in &scene.scene.objects {
@@ -213,26 +274,11 @@ fn charge_of(scene: &LoadedScene) -> Result<Charge, BakeError> {
         }
         .into());
     };
-    let explosive = match &c.explosive {
-        ExplosiveSpec::Factor(f) => Explosive::Custom(*f),
-        ExplosiveSpec::Name(n) => match n.to_ascii_lowercase().as_str() {
-            "tnt" => Explosive::Tnt,
-            "c4" | "c-4" => Explosive::C4,
-            "comp-b" | "composition-b" => Explosive::CompositionB,
-            "petn" => Explosive::Petn,
-            "pentolite" => Explosive::Pentolite,
-            "h6" | "h-6" => Explosive::H6,
-            "tritonal" => Explosive::Tritonal,
-            "anfo" => Explosive::Anfo,
-            other => {
-                return Err(BakeError::UnknownExplosive {
-                    scene: scene.source.clone(),
-                    index: 0,
-                    name: other.into(),
-                });
-            }
-        },
-    };
+    let explosive = c.explosive().map_err(|error| BakeError::UnknownExplosive {
+        scene: scene.source.clone(),
+        index: 0,
+        error,
+    })?;
     let burst = match c.burst {
         BurstSpec::FreeAir => Burst::FreeAir,
         BurstSpec::Surface => Burst::Surface,
@@ -397,20 +443,7 @@ pub fn simulate(
             });
         }
         let is_pane = matches!(spec.shape, ShapeSpec::Pane { .. });
-        let material_name = spec.material.clone().unwrap_or_else(|| {
-            if is_pane {
-                "glass".into()
-            } else {
-                "concrete".into()
-            }
-        });
-        let material =
-            material_index(&material_name).ok_or_else(|| BakeError::UnknownMaterial {
-                scene: scene.source.clone(),
-                object: inst.name.clone(),
-                material: material_name.clone(),
-                known: MATERIALS.iter().map(|m| m.0).collect::<Vec<_>>().join(", "),
-            })?;
+        let material = material_of(scene, inst)?;
         let density = spec.density.unwrap_or(MATERIALS[material].1);
 
         if is_pane && !spec.fixed {

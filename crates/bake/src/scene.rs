@@ -5,6 +5,7 @@
 //! fields it does not know (the error names the field); optional fields take the defaults
 //! documented on each field. See `assets/example-scene.toml` for a commented example.
 
+use blast_core::explosive::{Explosive, UnknownExplosive};
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
@@ -42,13 +43,36 @@ pub struct ChargeSpec {
     pub position: [f64; 3],
     /// Mass of explosive, kg (converted to TNT-equivalent mass by `explosive`).
     pub mass: f64,
-    /// Explosive name: `tnt` (default), `c4`, `comp-b`, `petn`, `pentolite`, `h6`, `tritonal`,
-    /// `anfo`, or a number (a custom TNT-equivalence factor).
+    /// Explosive name: `tnt` (default), `comp-a3`, `comp-b`, `c4`, `cyclotol`, `hbx-1`,
+    /// `hbx-3`, `h6`, `minol-ii`, `octol`, `petn`, `pentolite`, `tetryl`, `tetrytol`, `tnetb`,
+    /// `tritonal`, `anfo` (the common names and spellings work too: `C-4`, `Composition B`),
+    /// or a number (a custom TNT-equivalence factor). See [`blast_core::explosive`].
     #[serde(default = "default_explosive")]
     pub explosive: ExplosiveSpec,
     /// `free-air` (spherical, default) or `surface` (hemispherical, on the ground).
     #[serde(default)]
     pub burst: BurstSpec,
+}
+
+impl ChargeSpec {
+    /// The explosive, parsed by [`blast_core::explosive::Explosive`]'s one `FromStr`.
+    ///
+    /// # Errors
+    /// The name is not one blast-core knows.
+    pub fn explosive(&self) -> Result<Explosive, UnknownExplosive> {
+        match &self.explosive {
+            ExplosiveSpec::Factor(f) => Ok(Explosive::Custom(*f)),
+            ExplosiveSpec::Name(n) => n.parse(),
+        }
+    }
+
+    /// The TNT-equivalent mass, kg, by the pressure factor (what the bake simulates with).
+    ///
+    /// # Errors
+    /// The name is not one blast-core knows.
+    pub fn tnt_mass(&self) -> Result<f64, UnknownExplosive> {
+        Ok(self.explosive()?.tnt_equivalent_mass(self.mass))
+    }
 }
 
 fn default_explosive() -> ExplosiveSpec {
@@ -480,6 +504,9 @@ impl LoadedScene {
                 return self.fail(format!(
                     "charges[{i}].explosive factor must be > 0, got {f}"
                 ));
+            }
+            if let Err(e) = c.explosive() {
+                return self.fail(format!("charges[{i}].explosive: {e}"));
             }
         }
         let mut names = std::collections::BTreeSet::new();

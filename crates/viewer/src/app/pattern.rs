@@ -4,7 +4,7 @@
 //! This is the only place the app calls the fracture crate's growth; the UI draws a
 //! [`PatternView`] and never touches the crate's types.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use fracture::{ForkChoice, FractureParams, Outline};
 use glam::DVec2;
@@ -134,12 +134,18 @@ impl PatternView {
     /// # Errors
     /// A readable message naming the bad parameter (the fracture crate's error text).
     pub fn grow(settings: &PatternSettings) -> Result<Self, String> {
-        let start = Instant::now();
         let outline = Outline::rectangle(settings.width, settings.height)
             .map_err(|e| format!("pane outline: {e}"))?;
-        let pattern = fracture::grow(&outline, &settings.params()).map_err(|e| e.to_string())?;
-        let fragments = pattern.fragments();
-        let growth_time = start.elapsed();
+        // The bake's one grow → fragments → triangles path: a fragment that cannot be
+        // triangulated is an error naming it, never a wrong fill.
+        let grown =
+            bake::pattern::Grown::new(&outline, &settings.params()).map_err(|e| e.to_string())?;
+        let bake::pattern::Grown {
+            pattern,
+            fragments,
+            triangles,
+            timings: [growth_time, ..],
+        } = grown;
         let stats = pattern.stats();
         let cracks = pattern
             .cracks()
@@ -150,17 +156,11 @@ impl PatternView {
                 born: c.born_round,
             })
             .collect();
-        let mut triangulator = fracture::triangulate::Triangulator::new();
         let fragments = fragments
             .into_iter()
-            .map(|f| FragmentView {
-                triangles: {
-                    let mut t = Vec::new();
-                    match triangulator.triangulate_into(&f.polygon, &mut t) {
-                        Ok(()) => t,
-                        Err(_) => fan(f.polygon.len()),
-                    }
-                },
+            .zip(triangles)
+            .map(|(f, triangles)| FragmentView {
+                triangles,
                 polygon: f.polygon,
                 round: f.round,
                 area: f.area,
@@ -270,13 +270,6 @@ pub fn export(
         ExportFormat::Json => drawing.json().into_bytes(),
     };
     bake::mesh_io::write_atomic(path, &bytes).map_err(|e| e.to_string())
-}
-
-/// A triangle fan over `n` polygon vertices: the fallback if triangulation fails.
-fn fan(n: usize) -> Vec<[u32; 3]> {
-    (1..n.saturating_sub(1))
-        .map(|k| [0, k as u32, k as u32 + 1])
-        .collect()
 }
 
 #[cfg(test)]

@@ -4,191 +4,16 @@
 
 use std::path::Path;
 
-use glam::{DQuat, DVec3, EulerRot};
-
 use bake::glb::{self, AlphaMode, Document, Material, Mesh, Node, Primitive, Vertex};
-use bake::mesh_io;
-use bake::scene::{LoadedScene, ShapeSpec};
+use bake::scene::LoadedScene;
 
-/// The colour and look of a named scene material.
-pub fn material(name: &str) -> Material {
-    let (rgb, roughness, glass) = match name {
-        "glass" => ([0.80, 0.92, 0.95], 0.05, true),
-        "brick" => ([0.55, 0.22, 0.15], 0.85, false),
-        "frame" | "wood" => ([0.45, 0.30, 0.18], 0.7, false),
-        "steel" => ([0.6, 0.62, 0.65], 0.35, false),
-        _ => ([0.62, 0.62, 0.60], 0.9, false),
-    };
-    Material {
-        name: name.into(),
-        base_color: [rgb[0], rgb[1], rgb[2], if glass { 0.25 } else { 1.0 }],
-        metallic: if name == "steel" { 0.8 } else { 0.0 },
-        roughness,
-        alpha_mode: if glass {
-            AlphaMode::Blend
-        } else {
-            AlphaMode::Opaque
-        },
-        transmission: glass.then_some(0.9),
-        double_sided: glass,
-    }
-}
-
-/// A box of `size` (m) centred on the origin, flat-shaded, with material 0.
-pub fn box_mesh(name: &str, size: [f64; 3]) -> Mesh {
-    let h = [
-        size[0] as f32 * 0.5,
-        size[1] as f32 * 0.5,
-        size[2] as f32 * 0.5,
-    ];
-    let mut m = Mesh {
-        name: name.into(),
-        ..Default::default()
-    };
-    let mut indices = Vec::new();
-    // Each face: normal axis, sign; corners in counter-clockwise order seen from outside.
-    for axis in 0..3 {
-        for sign in [1.0f32, -1.0] {
-            let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
-            let base = m.vertices.len() as u32;
-            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-                let mut p = [0.0f32; 3];
-                p[axis] = sign * h[axis];
-                p[u] = a * h[u];
-                p[v] = b * sign * h[v];
-                let mut n = [0.0f32; 3];
-                n[axis] = sign;
-                m.vertices.push(Vertex {
-                    position: p,
-                    normal: n,
-                    uv: [(a + 1.0) * 0.5, (b + 1.0) * 0.5],
-                });
-            }
-            indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
-        }
-    }
-    m.primitives.push(Primitive {
-        indices,
-        material: 0,
-    });
-    m
-}
-
-fn gltf_mesh(name: &str, path: &Path, scale: f64) -> Result<Mesh, String> {
-    let tri = mesh_io::load_gltf(path, scale).map_err(|e| e.to_string())?;
-    let mut m = Mesh {
-        name: name.into(),
-        ..Default::default()
-    };
-    let mut indices = Vec::new();
-    for t in &tri.triangles {
-        let p = t.map(|k| tri.positions[k as usize]);
-        let n = (p[1] - p[0])
-            .cross(p[2] - p[0])
-            .normalize_or_zero()
-            .as_vec3()
-            .to_array();
-        let base = m.vertices.len() as u32;
-        for q in p {
-            m.vertices.push(Vertex {
-                position: q.as_vec3().to_array(),
-                normal: n,
-                uv: [0.0, 0.0],
-            });
-        }
-        indices.extend_from_slice(&[base, base + 1, base + 2]);
-    }
-    if indices.is_empty() {
-        return Err(format!(
-            "{}: the glTF file has no triangles",
-            path.display()
-        ));
-    }
-    m.primitives.push(Primitive {
-        indices,
-        material: 0,
-    });
-    Ok(m)
-}
-
-/// The scene at rest as a document: one node per object (per copy of an array).
+/// The scene at rest as a document: one node per object (per copy of an array), with the
+/// bake's own materials, meshes and array expansion ([`bake::pipeline::rest_document`]).
 ///
 /// # Errors
-/// A message naming the glTF file that could not be read.
+/// The bake's one-line message (a bad scene, an unknown material, an unreadable glTF file).
 pub fn scene_document(scene: &LoadedScene) -> Result<Document, String> {
-    let mut doc = Document::default();
-    let mut material_index = std::collections::BTreeMap::new();
-    for o in &scene.scene.objects {
-        let mat_name = o.material.clone().unwrap_or_else(|| {
-            if matches!(o.shape, ShapeSpec::Pane { .. }) {
-                "glass".into()
-            } else {
-                "concrete".into()
-            }
-        });
-        let mat = *material_index.entry(mat_name.clone()).or_insert_with(|| {
-            doc.materials.push(material(&mat_name));
-            doc.materials.len() - 1
-        });
-        let mut mesh = match &o.shape {
-            ShapeSpec::Box { size } => box_mesh(&o.name, *size),
-            ShapeSpec::Pane {
-                width,
-                height,
-                thickness,
-            } => box_mesh(&o.name, [*width, *height, *thickness]),
-            ShapeSpec::Gltf { path, scale } => {
-                let path = if path.is_absolute() {
-                    path.clone()
-                } else {
-                    scene.base_dir.join(path)
-                };
-                gltf_mesh(&o.name, &path, *scale)
-                    .map_err(|e| format!("{}: object '{}': {e}", scene.source, o.name))?
-            }
-        };
-        for p in &mut mesh.primitives {
-            p.material = mat;
-        }
-        doc.meshes.push(mesh);
-        let mesh_id = doc.meshes.len() - 1;
-        let r = o.rotation_deg.map(f64::to_radians);
-        let rot = DQuat::from_euler(EulerRot::ZYX, r[2], r[1], r[0]);
-        let base = DVec3::from_array(o.position);
-        let copies: Vec<(String, DVec3)> = match &o.array {
-            None => vec![(o.name.clone(), DVec3::ZERO)],
-            Some(a) => {
-                let mut v = Vec::new();
-                for row in 0..a.count[1] {
-                    let shift = a.running_bond && row % 2 == 1;
-                    let cols = if shift {
-                        a.count[0].saturating_sub(1)
-                    } else {
-                        a.count[0]
-                    };
-                    for col in 0..cols {
-                        let x = f64::from(col) * a.spacing[0]
-                            + if shift { a.spacing[0] * 0.5 } else { 0.0 };
-                        v.push((
-                            format!("{}-{row}-{col}", o.name),
-                            DVec3::new(x, f64::from(row) * a.spacing[1], 0.0),
-                        ));
-                    }
-                }
-                v
-            }
-        };
-        for (name, offset) in copies {
-            let p = base + rot * offset;
-            doc.nodes.push(Node {
-                name,
-                mesh: Some(mesh_id),
-                translation: p.as_vec3().to_array(),
-                rotation: rot.as_quat().to_array(),
-            });
-        }
-    }
-    Ok(doc)
+    bake::pipeline::rest_document(scene).map_err(|e| e.to_string())
 }
 
 /// Reads a `.glb`/`.gltf` file with its first animation (translation and rotation channels)
@@ -222,7 +47,8 @@ pub fn read_animated_gltf(path: &Path) -> Result<Document, String> {
         });
     }
     let default_material = doc.materials.len();
-    doc.materials.push(material("concrete"));
+    // The bake's default material (it always has one called concrete).
+    doc.materials.extend(bake::pipeline::material("concrete"));
     for mesh in gdoc.meshes() {
         let mut out = Mesh {
             name: mesh.name().unwrap_or("mesh").into(),
@@ -376,32 +202,44 @@ mod tests {
     }
 
     #[test]
-    fn box_faces_point_outwards() {
-        let m = box_mesh("b", [1.0, 2.0, 3.0]);
-        for t in m.primitives[0].indices.chunks(3) {
-            let p: Vec<glam::Vec3> = t
-                .iter()
-                .map(|&k| glam::Vec3::from_array(m.vertices[k as usize].position))
-                .collect();
-            let n = (p[1] - p[0]).cross(p[2] - p[0]);
-            let c = (p[0] + p[1] + p[2]) / 3.0;
-            assert!(n.dot(c) > 0.0, "inward face");
+    fn the_preview_is_the_first_frame_of_the_bake() {
+        // Everything that does not break starts where the preview shows it, with the same
+        // material (the brick wall: 100+ array copies in running bond).
+        for name in ["brick-wall", "window"] {
+            let s = LoadedScene::open(name).unwrap();
+            let preview = scene_document(&s).unwrap();
+            let baked = bake::simulate(
+                &s,
+                &bake::Overrides {
+                    duration: Some(0.01),
+                    ..Default::default()
+                },
+                |_| {},
+            )
+            .unwrap()
+            .to_document();
+            let mut compared = 0;
+            for n in &preview.nodes {
+                let Some(b) = baked.nodes.iter().find(|b| b.name == n.name) else {
+                    continue;
+                };
+                assert_eq!(n.translation, b.translation, "{name}: {}", n.name);
+                assert_eq!(n.rotation, b.rotation, "{name}: {}", n.name);
+                let pm = &preview.materials[preview.meshes[n.mesh.unwrap()].primitives[0].material];
+                let bm = &baked.materials[baked.meshes[b.mesh.unwrap()].primitives[0].material];
+                assert_eq!(pm, bm, "{name}: {}", n.name);
+                compared += 1;
+            }
+            let broken = preview.nodes.len() - compared;
+            assert!(compared >= 3, "{name}: {compared} nodes compared");
+            assert!(broken <= 1, "{name}: {broken} preview nodes not in the bake");
         }
     }
 
     #[test]
     fn baked_files_read_back_with_their_animation() {
-        let mut doc = Document {
-            meshes: vec![box_mesh("b", [1.0; 3])],
-            materials: vec![material("brick")],
-            ..Default::default()
-        };
-        doc.nodes.push(Node {
-            name: "n".into(),
-            mesh: Some(0),
-            translation: [0.0; 3],
-            rotation: [0.0, 0.0, 0.0, 1.0],
-        });
+        let mut doc = scene_document(&LoadedScene::open("brick-wall").unwrap()).unwrap();
+        doc.nodes.truncate(1);
         doc.animations.push(glb::Animation {
             name: "a".into(),
             times: vec![0.0, 0.5, 1.0],

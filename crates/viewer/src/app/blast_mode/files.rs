@@ -97,7 +97,7 @@ impl BlastMode {
             charges: vec![ChargeSpec {
                 position: [0.0, 1.0, 3.0],
                 mass: 1.0,
-                explosive: ExplosiveSpec::Name("tnt".into()),
+                explosive: bake::scene::ExplosiveSpec::Name("tnt".into()),
                 burst: BurstSpec::FreeAir,
             }],
             objects: vec![object],

@@ -16,7 +16,7 @@ use super::preview;
 use super::worker::Worker;
 use crate::render::{Extras, NodeGpu, OrbitCamera, SceneModel, View};
 use bake::glb::Document;
-use bake::scene::{BurstSpec, ExplosiveSpec, LoadedScene, ShapeSpec};
+use bake::scene::{BurstSpec, LoadedScene, ShapeSpec};
 
 /// TNT density, kg/m³, for the size of the charge marker.
 const TNT_DENSITY: f64 = 1600.0;
@@ -132,24 +132,6 @@ pub struct BlastMode {
     poses: Arc<Vec<NodeGpu>>,
     charges: Vec<(Vec3, f32)>,
     pending: Vec<Result<String, String>>,
-}
-
-fn tnt_mass(mass: f64, explosive: &ExplosiveSpec) -> f64 {
-    use blast_core::explosive::Explosive;
-    match explosive {
-        ExplosiveSpec::Factor(f) => mass * f,
-        ExplosiveSpec::Name(n) => {
-            let n = n.to_ascii_lowercase();
-            let e = Explosive::NAMED
-                .into_iter()
-                .find(|e| {
-                    e.name().to_ascii_lowercase().replace(' ', "-") == n
-                        || e.name().eq_ignore_ascii_case(&n)
-                })
-                .unwrap_or_default();
-            e.tnt_equivalent_mass(mass)
-        }
-    }
 }
 
 /// The object the charge is aimed at: the first fracturing pane, else the first object.

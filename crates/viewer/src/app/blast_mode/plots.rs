@@ -13,7 +13,7 @@ impl BlastMode {
         };
         Charge::new(
             DVec3::from_array(c.position),
-            tnt_mass(c.mass, &c.explosive),
+            c.tnt_mass().ok()?,
             burst,
         )
         .ok()
