@@ -39,6 +39,7 @@ pub mod glb;
 pub mod mesh_io;
 pub mod pattern;
 pub mod pipeline;
+pub mod pulses;
 pub mod scene;
 pub mod shards;
 pub mod sheet;

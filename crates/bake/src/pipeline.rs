@@ -654,6 +654,11 @@ impl Baked {
         }
     }
 
+    /// The pulses the loader integrated on `body`'s panels (`None` for a fixed body).
+    pub fn pulses(&self, body: &BakedBody) -> Option<crate::pulses::BodyPulses> {
+        crate::pulses::BodyPulses::from_world(&self.world, body.world_index?)
+    }
+
     /// The fastest fragment (or moving body) after loading: (name, speed m/s).
     pub fn fastest(&self) -> Option<(&str, f64)> {
         self.bodies

@@ -16,6 +16,7 @@ use super::preview;
 use super::worker::Worker;
 use crate::render::{Extras, NodeGpu, OrbitCamera, SceneModel, View};
 use bake::glb::Document;
+use bake::pulses::BodyPulses;
 use bake::scene::{BurstSpec, LoadedScene, ShapeSpec};
 
 /// TNT density, kg/m³, for the size of the charge marker.
@@ -66,6 +67,9 @@ pub struct Simulated {
     pub doc: Document,
     /// A one-line summary.
     pub summary: String,
+    /// The pulses the loader integrated on each body, parallel to `doc.nodes` (`None` for
+    /// fixed bodies).
+    pub pulses: Vec<Option<BodyPulses>>,
 }
 
 /// Runs the blast simulation of `scene` into an animation through the bake code
@@ -79,6 +83,7 @@ pub fn simulate(scene: &LoadedScene, progress: impl FnMut(f64)) -> Result<Simula
     let baked =
         bake::simulate(scene, &bake::Overrides::default(), progress).map_err(|e| e.to_string())?;
     let doc = baked.to_document();
+    let pulses = baked.bodies.iter().map(|b| baked.pulses(b)).collect();
     let fragments = baked.bodies.iter().filter(|b| b.fragment).count();
     let mut summary = format!(
         "simulated {}: {} bodies, {fragments} fragments",
@@ -99,7 +104,11 @@ pub fn simulate(scene: &LoadedScene, progress: impl FnMut(f64)) -> Result<Simula
         summary += &format!(", fastest {name} {v:.1} m/s");
     }
     summary += &format!(" ({:.2} s)", start.elapsed().as_secs_f64());
-    Ok(Simulated { doc, summary })
+    Ok(Simulated {
+        doc,
+        summary,
+        pulses,
+    })
 }
 
 /// The Blast mode's model.
@@ -131,6 +140,12 @@ pub struct BlastMode {
     progress: Arc<std::sync::atomic::AtomicU32>,
     poses: Arc<Vec<NodeGpu>>,
     charges: Vec<(Vec3, f32)>,
+    /// The simulated pulses, parallel to the document's nodes (empty for a preview or a file).
+    pulses: Arc<Vec<Option<BodyPulses>>>,
+    /// The plotted pulses of the selected body, cached: (model id, node, panel choice).
+    pulse_plot: Option<((u64, usize, Option<usize>), plots::PulsePlot)>,
+    /// The panel chosen for the single-panel plot (an index into the body's struck panels).
+    pub chosen_panel: Option<usize>,
     pending: Vec<Result<String, String>>,
 }
 
@@ -198,6 +213,9 @@ impl BlastMode {
         self.time = 0.0;
         self.playing = animated;
         self.selected = None;
+        self.pulses = Arc::default();
+        self.pulse_plot = None;
+        self.chosen_panel = None;
     }
 
     /// Starts the simulation of the tuned scene in the background.
@@ -246,6 +264,7 @@ impl BlastMode {
                 Ok(sim) => {
                     out.push(Ok(sim.summary.clone()));
                     self.show(sim.doc, true);
+                    self.pulses = Arc::new(sim.pulses);
                 }
                 Err(e) => out.push(Err(e)),
             }

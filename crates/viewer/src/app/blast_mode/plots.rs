@@ -11,12 +11,7 @@ impl BlastMode {
             BurstSpec::FreeAir => Burst::FreeAir,
             BurstSpec::Surface => Burst::Surface,
         };
-        Charge::new(
-            DVec3::from_array(c.position),
-            c.tnt_mass().ok()?,
-            burst,
-        )
-        .ok()
+        Charge::new(DVec3::from_array(c.position), c.tnt_mass().ok()?, burst).ok()
     }
 
     pub(super) fn plots(&mut self, ui: &mut egui::Ui) {
@@ -93,67 +88,233 @@ impl BlastMode {
                 }
             });
         ui.separator();
-        ui.heading("Pressure on the selected fragment");
-        let Some((point, name, rot)) = selected_point else {
-            ui.label("click a fragment to see its pulse");
+        self.pulse_plots(ui);
+    }
+
+    /// The pulses the simulation applied to the selected body: all its struck panels summed,
+    /// and one chosen panel.
+    fn pulse_plots(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Pulses on the selected body");
+        let Some(model) = self.model.clone() else {
             return;
         };
-        let distance = point.distance(charge.position);
-        let Ok(params) = charge.parameters_at(distance.max(1e-3)) else {
+        if self.pulses.is_empty() {
+            ui.label(if self.animated {
+                "this animation came from a file: simulate the scene to see the pulses it applied"
+            } else {
+                "simulate to see the pulses the blast applies to each body"
+            });
+            return;
+        }
+        // The selected node, else the first shard that was loaded.
+        let node = self
+            .selected
+            .filter(|&i| i < model.document_nodes)
+            .or_else(|| {
+                (0..model.document_nodes.min(self.pulses.len())).find(|&i| {
+                    model.nodes[i].glass
+                        && self.pulses[i]
+                            .as_ref()
+                            .is_some_and(|p| !p.panels.is_empty())
+                })
+            });
+        let Some(node) = node else {
+            ui.label("click a body to see its pulses");
             return;
         };
-        // Angle of incidence against the node's facing (+Z of its frame, a pane's normal).
-        let normal = (rot * Vec3::Z).as_dvec3();
-        let to_charge = (charge.position - point).normalize_or(DVec3::Z);
-        let angle = normal.dot(to_charge).abs().clamp(0.0, 1.0).acos();
-        let cr0 = params.reflected_overpressure / params.side_on_overpressure.max(1e-9);
-        let cr =
-            blast_core::reflection::reflection_coefficient(angle, params.side_on_overpressure, cr0);
-        let peak = cr * params.side_on_overpressure;
-        let impulse = params.reflected_impulse * (cr - 1.0).max(0.0) / (cr0 - 1.0).max(1e-9)
-            + params.side_on_impulse * 0.0;
-        let pulse = blast_core::pulse::Pulse::friedlander(
-            peak,
-            params.positive_duration,
-            impulse.max(peak * params.positive_duration * 0.05),
-            false,
-        );
-        ui.label(
-            egui::RichText::new(format!(
-                "{name}: {distance:.2} m, Z = {:.2}, incidence {:.0}°, C_r = {cr:.2}",
-                params.scaled_distance,
-                angle.to_degrees()
-            ))
-            .small(),
-        );
-        match pulse {
-            Ok(pulse) => {
-                let t0 = params.arrival_time;
-                let span = pulse.end().max(params.positive_duration) * 1.3;
-                // The pulse from its arrival; the jump at arrival is the shock front.
-                let pts: Vec<[f64; 2]> = (0..=200)
-                    .map(|i| {
-                        let tau = span * f64::from(i) / 200.0;
-                        [(t0 + tau) * 1e3, pulse.pressure(tau) / 1e3]
-                    })
-                    .collect();
-                let now = f64::from(self.time) * 1e3;
-                Plot::new("pulse")
-                    .height(200.0)
-                    .x_axis_label("t (ms)")
-                    .y_axis_label("p (kPa)")
-                    .allow_scroll(false)
-                    .show(ui, |p| {
-                        p.line(Line::new("reflected pulse", PlotPoints::from(pts)));
-                        p.vline(VLine::new("arrival", t0 * 1e3).color(Color32::from_gray(140)));
-                        if self.animated {
-                            p.vline(VLine::new("now", now).color(Color32::from_rgb(120, 200, 255)));
-                        }
-                    });
+        let Some(pulses) = self.pulses.get(node).and_then(Option::as_ref) else {
+            ui.label(format!("{}: fixed, not loaded", model.nodes[node].name));
+            return;
+        };
+        if self
+            .pulse_plot
+            .as_ref()
+            .is_some_and(|((id, n, _), _)| *id != self.model_id || *n != node)
+        {
+            self.chosen_panel = None;
+        }
+        let key = (self.model_id, node, self.chosen_panel);
+        if self.pulse_plot.as_ref().is_none_or(|(k, _)| *k != key) {
+            let plot = PulsePlot::new(&model.nodes[node].name, pulses, self.chosen_panel);
+            self.pulse_plot = Some((key, plot));
+        }
+        let Some((_, plot)) = &self.pulse_plot else {
+            return;
+        };
+        ui.label(egui::RichText::new(&plot.summary).small());
+        if plot.force.is_empty() {
+            return;
+        }
+        let now = f64::from(self.time) * 1e3;
+        let animated = self.animated;
+        let t0 = plot.force[0][0];
+        Plot::new("body pulse")
+            .height(160.0)
+            .x_axis_label("t (ms)")
+            .y_axis_label("net force (kN)")
+            .allow_scroll(false)
+            .show(ui, |p| {
+                p.line(Line::new(
+                    "all panels, along the impulse",
+                    PlotPoints::from(plot.force.clone()),
+                ));
+                p.vline(VLine::new("first strike", t0).color(Color32::from_gray(140)));
+                if animated {
+                    p.vline(VLine::new("now", now).color(Color32::from_rgb(120, 200, 255)));
+                }
+            });
+        let mut chosen = plot.panel;
+        egui::ComboBox::from_label("panel")
+            .selected_text(plot.panel_labels.get(chosen).cloned().unwrap_or_default())
+            .show_ui(ui, |ui| {
+                for (k, label) in plot.panel_labels.iter().enumerate() {
+                    ui.selectable_value(&mut chosen, k, label);
+                }
+            });
+        Plot::new("panel pulse")
+            .height(140.0)
+            .x_axis_label("t (ms)")
+            .y_axis_label("p (kPa)")
+            .allow_scroll(false)
+            .show(ui, |p| {
+                p.line(
+                    Line::new("chosen panel", PlotPoints::from(plot.pressure.clone()))
+                        .color(Color32::from_rgb(255, 170, 40)),
+                );
+                if animated {
+                    p.vline(VLine::new("now", now).color(Color32::from_rgb(120, 200, 255)));
+                }
+            });
+        if chosen != plot.panel {
+            self.chosen_panel = Some(chosen);
+        }
+    }
+}
+
+/// Samples per plotted pulse.
+const PULSE_SAMPLES: usize = 600;
+
+/// The plotted pulses of one body, in plot units: t in ms, force in kN, pressure in kPa (so
+/// that the area under each curve is N·s and Pa·s).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PulsePlot {
+    /// The net blast force along the body's impulse ([`BodyPulses::force`]): `[ms, kN]`.
+    pub force: Vec<[f64; 2]>,
+    /// The chosen panel's pressure: `[ms, kPa]`.
+    pub pressure: Vec<[f64; 2]>,
+    /// The chosen panel, an index into [`BodyPulses::panels`] and [`Self::panel_labels`].
+    pub panel: usize,
+    /// One line per struck panel: index, peak, incidence, C_r, shadowed.
+    pub panel_labels: Vec<String>,
+    /// What the body received.
+    pub summary: String,
+}
+
+impl PulsePlot {
+    /// The plot of `pulses` (body `name`) with panel `chosen`, by default the panel that
+    /// delivered the most impulse.
+    pub fn new(name: &str, pulses: &BodyPulses, chosen: Option<usize>) -> Self {
+        let to_plot = |pts: Vec<[f64; 2]>| -> Vec<[f64; 2]> {
+            pts.into_iter().map(|[t, v]| [t * 1e3, v * 1e-3]).collect()
+        };
+        let panel = chosen
+            .filter(|&k| k < pulses.panels.len())
+            .or_else(|| pulses.main_panel())
+            .unwrap_or(0);
+        let panel_labels = pulses
+            .panels
+            .iter()
+            .map(|p| {
+                let s = &p.strike;
+                format!(
+                    "panel {}: {:.1} kPa at {:.2} ms, {:.0}°, C_r {:.2}{}",
+                    p.panel,
+                    s.pulse.peak() / 1e3,
+                    s.time * 1e3,
+                    s.cos_incidence.clamp(-1.0, 1.0).acos().to_degrees(),
+                    s.reflection_coefficient,
+                    if s.shadowed { ", shadowed" } else { "" }
+                )
+            })
+            .collect();
+        let summary = if pulses.panels.is_empty() {
+            format!("{name}: not struck ({} panels)", pulses.panel_count)
+        } else {
+            format!(
+                "{name}: {} of {} panels struck; impulse {:.4} N·s",
+                pulses.panels.len(),
+                pulses.panel_count,
+                pulses.impulse.length(),
+            )
+        };
+        Self {
+            force: to_plot(pulses.force_curve(PULSE_SAMPLES)),
+            pressure: to_plot(pulses.pressure_curve(panel, PULSE_SAMPLES)),
+            panel,
+            panel_labels,
+            summary,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bake::pulses::trapezoid_area;
+
+    #[test]
+    fn the_plotted_pulses_carry_the_impulse_each_body_received() {
+        let scene = LoadedScene::open("window").unwrap();
+        let sim = simulate(&scene, |_| {}).unwrap();
+        assert_eq!(sim.pulses.len(), sim.doc.nodes.len());
+        let mut shards = 0;
+        for (node, pulses) in sim.doc.nodes.iter().zip(&sim.pulses) {
+            let Some(pulses) = pulses else { continue };
+            if pulses.panels.is_empty() || !node.name.contains("shard") {
+                continue;
             }
-            Err(e) => {
-                ui.label(format!("no pulse: {e}"));
+            let plot = PulsePlot::new(&node.name, pulses, None);
+            // ms × kN = N·s: the area under the body's curve is the impulse it received.
+            let j = pulses.impulse.length();
+            let area = trapezoid_area(&plot.force);
+            assert!(
+                (area - j).abs() <= 0.01 * j,
+                "{}: {area} N·s plotted, {j} N·s received",
+                node.name
+            );
+            // ms × kPa = Pa·s; times the panel's area: the panel's share of that impulse.
+            let p = &pulses.panels[plot.panel];
+            let share = trapezoid_area(&plot.pressure) * p.area;
+            let want = p.area * p.received;
+            assert!(
+                (share - want).abs() <= 2e-3 * want,
+                "{}: panel {share} against {want}",
+                node.name
+            );
+            // Back faces are not loaded: every struck panel faced the charge or was shadowed.
+            for q in &pulses.panels {
+                assert!(
+                    q.strike.cos_incidence > 0.0 || q.strike.shadowed,
+                    "{}: back face struck",
+                    node.name
+                );
             }
+            shards += 1;
+        }
+        assert!(shards > 50, "{shards} shards plotted");
+    }
+
+    #[test]
+    fn every_named_explosive_gives_its_own_tnt_mass() {
+        use blast_core::explosive::Explosive;
+        let mut mode = BlastMode::default();
+        mode.loaded = Some(LoadedScene::open("window").unwrap());
+        for e in Explosive::NAMED {
+            let s = mode.loaded.as_mut().unwrap();
+            s.scene.charges[0].explosive = bake::scene::ExplosiveSpec::Name(e.key().into());
+            let mass = s.scene.charges[0].mass;
+            let charge = mode.charge().unwrap();
+            assert_eq!(charge.tnt_mass, e.tnt_equivalent_mass(mass), "{}", e.key());
         }
     }
 }
