@@ -271,8 +271,24 @@ fn deterministic() {
         .map(|x| x.to_bits())
         .collect::<Vec<u64>>()
     };
-    assert_eq!(run(), run());
+    let bits = run();
+    assert_eq!(bits, run());
+    // And the same bits as every earlier run on any platform (the maths is libm's): a digest
+    // committed from a run, so a change in the loader or the integrator shows up here.
+    let digest = bits
+        .iter()
+        .flat_map(|b| b.to_le_bytes())
+        .fold(0xcbf2_9ce4_8422_2325_u64, |h, byte| {
+            (h ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+    println!("deterministic: FNV-1a digest {digest:#018x}");
+    assert_eq!(
+        digest, DETERMINISTIC_DIGEST,
+        "the tilted box moved differently: update DETERMINISTIC_DIGEST if that was intended"
+    );
 }
+
+const DETERMINISTIC_DIGEST: u64 = 0x9bec_c9d4_f336_45ff;
 
 #[test]
 fn a_fixed_wall_stays_put_and_shadows_the_pane_behind_it() {

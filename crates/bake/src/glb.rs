@@ -563,8 +563,18 @@ mod tests {
 
     #[test]
     fn same_document_same_bytes() {
-        assert_eq!(doc().to_glb().unwrap(), doc().to_glb().unwrap());
+        let bytes = doc().to_glb().unwrap();
+        assert_eq!(bytes, doc().to_glb().unwrap());
+        // And the bytes every earlier version wrote: a digest committed from a run, so a change
+        // in the writer's layout shows up here (update it when that is intended).
+        let digest = bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+        println!("test document: FNV-1a digest {digest:#018x}");
+        assert_eq!(digest, DOC_DIGEST);
     }
+
+    const DOC_DIGEST: u64 = 0x6758_d234_1d54_06c2;
 
     #[test]
     fn bad_documents_are_refused() {
