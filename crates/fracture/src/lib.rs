@@ -12,6 +12,8 @@
 //! ## Example
 //!
 //! ```
+//! # #[cfg(feature = "triangulation")]
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! use fracture::{FractureParams, Outline, ShatterParams, shatter};
 //! use fracture::glam::DVec2;
 //!
@@ -35,7 +37,10 @@
 //!     // Each shard's frame is at its centre of mass, `shard.position` in the pane.
 //!     assert_eq!(shard.mass.center_of_mass, fracture::glam::DVec3::ZERO);
 //! }
-//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! # Ok(())
+//! # }
+//! # #[cfg(not(feature = "triangulation"))]
+//! # fn main() {}
 //! ```
 //!
 //! [`Fracturer`] does the same ([`Fracturer::shatter`]) and keeps its buffers for the next

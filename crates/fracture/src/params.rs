@@ -279,6 +279,7 @@ impl From<ParamError> for FractureError {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use alloc::string::ToString;
 
     #[test]
     fn defaults_validate_on_the_unit_square() {

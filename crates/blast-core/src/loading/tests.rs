@@ -3,6 +3,7 @@
 use super::*;
 use crate::curves::Burst;
 use crate::mesh::MassProperties;
+use alloc::string::ToString;
 use alloc::vec;
 use glam::{DQuat, EulerRot};
 

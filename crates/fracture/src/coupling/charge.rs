@@ -271,6 +271,7 @@ impl Pane {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use alloc::string::ToString;
     use crate::coupling::Material;
 
     #[test]

@@ -47,6 +47,8 @@
 //!    window "held in a frame").
 //!
 //! ```
+//! # #[cfg(feature = "triangulation")]
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! use fracture::blast_core::body::Pose;
 //! use fracture::blast_core::curves::{Burst, Charge};
 //! use fracture::coupling::{CouplingParams, Material, Pane};
@@ -78,7 +80,10 @@
 //! };
 //! let shattered = shatter(&outline, &params, &slab)?;
 //! assert!(shattered.shards.len() > 10);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! # Ok(())
+//! # }
+//! # #[cfg(not(feature = "triangulation"))]
+//! # fn main() {}
 //! ```
 
 use core::fmt;
