@@ -140,13 +140,37 @@ impl Explosive {
             1.11,
             0.98,
         );
-        const C4: Entry = entry("C-4", "c4", &["c-4", "composition-c-4", "comp-c4"], 1.37, 1.19);
-        const CYCLOTOL: Entry = entry("Cyclotol 70/30", "cyclotol", &["cyclotol-70/30"], 1.14, 1.09);
+        const C4: Entry = entry(
+            "C-4",
+            "c4",
+            &["c-4", "composition-c-4", "comp-c4"],
+            1.37,
+            1.19,
+        );
+        const CYCLOTOL: Entry = entry(
+            "Cyclotol 70/30",
+            "cyclotol",
+            &["cyclotol-70/30"],
+            1.14,
+            1.09,
+        );
         const HBX1: Entry = entry("HBX-1", "hbx-1", &["hbx1"], 1.17, 1.16);
         const HBX3: Entry = entry("HBX-3", "hbx-3", &["hbx3"], 1.14, 0.97);
         const H6: Entry = entry("H-6", "h6", &["h-6"], 1.38, 1.15);
-        const MINOL: Entry = entry("Minol II", "minol-ii", &["minol-2", "minol2", "minolii"], 1.20, 1.11);
-        const OCTOL: Entry = entry("Octol 75/25", "octol", &["octol-75/25", "octol-75-25"], 1.06, 1.06);
+        const MINOL: Entry = entry(
+            "Minol II",
+            "minol-ii",
+            &["minol-2", "minol2", "minolii"],
+            1.20,
+            1.11,
+        );
+        const OCTOL: Entry = entry(
+            "Octol 75/25",
+            "octol",
+            &["octol-75/25", "octol-75-25"],
+            1.06,
+            1.06,
+        );
         const PETN: Entry = entry("PETN", "petn", &[], 1.27, 1.27);
         const PENTOLITE: Entry = entry(
             "Pentolite 50/50",
@@ -331,11 +355,19 @@ mod tests {
             let e: Explosive = key.parse().unwrap();
             assert_eq!(e.key(), key);
             assert_eq!(e.pressure_factor(), pressure, "{key} pressure");
-            assert_eq!(e.impulse_factor(), impulse.unwrap_or(pressure), "{key} impulse");
+            assert_eq!(
+                e.impulse_factor(),
+                impulse.unwrap_or(pressure),
+                "{key} impulse"
+            );
             assert!(e.validate().is_ok());
         }
         for e in Explosive::NAMED {
-            assert!(TABLE.iter().any(|t| t.0 == e.key()), "{} not in the table", e.name());
+            assert!(
+                TABLE.iter().any(|t| t.0 == e.key()),
+                "{} not in the table",
+                e.name()
+            );
         }
     }
 

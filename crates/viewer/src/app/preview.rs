@@ -232,7 +232,10 @@ mod tests {
             }
             let broken = preview.nodes.len() - compared;
             assert!(compared >= 3, "{name}: {compared} nodes compared");
-            assert!(broken <= 1, "{name}: {broken} preview nodes not in the bake");
+            assert!(
+                broken <= 1,
+                "{name}: {broken} preview nodes not in the bake"
+            );
         }
     }
 
