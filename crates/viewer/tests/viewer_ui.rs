@@ -194,17 +194,16 @@ fn a_bad_file_dropped_on_the_window_shows_an_error() {
 #[test]
 fn a_dropped_animation_plays_back_and_scrubs() {
     use bake::glb::{Animation, Document, Node, Track};
-    let mut doc = Document {
-        meshes: vec![viewer::app::preview::box_mesh("b", [0.2; 3])],
-        materials: vec![viewer::app::preview::material("brick")],
-        ..Default::default()
-    };
-    doc.nodes.push(Node {
+    // One brick of the built-in brick wall, with the bake's mesh and material.
+    let wall = bake::scene::LoadedScene::open("brick-wall").unwrap();
+    let mut doc: Document = bake::pipeline::rest_document(&wall).unwrap();
+    let brick = doc.nodes.iter().position(|n| n.name.starts_with("brick")).unwrap();
+    doc.nodes = vec![Node {
         name: "brick".into(),
-        mesh: Some(0),
         translation: [0.0; 3],
         rotation: [0.0, 0.0, 0.0, 1.0],
-    });
+        ..doc.nodes[brick].clone()
+    }];
     let times: Vec<f32> = (0..=60).map(|i| i as f32 / 60.0).collect();
     let translations = times.iter().map(|&t| [0.0, 0.0, -t]).collect();
     doc.animations.push(Animation {
