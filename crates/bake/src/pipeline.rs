@@ -353,9 +353,10 @@ fn contains(mesh: &Mesh, pose: &Pose, p: DVec3) -> bool {
     crossings % 2 == 1
 }
 
-/// A flat-shaded render mesh of a closed mesh: one vertex per triangle corner, face normals,
-/// UVs projected on the face's dominant plane.
-fn flat_render_mesh(name: &str, mesh: &Mesh, material: usize) -> glb::Mesh {
+/// A flat-shaded render mesh of a closed mesh, as the bake writes whole objects: one vertex per
+/// triangle corner, face normals, UVs projected on the face's dominant plane, one primitive of
+/// `material`.
+pub fn flat_render_mesh(name: &str, mesh: &Mesh, material: usize) -> glb::Mesh {
     let mut vertices = Vec::with_capacity(mesh.triangles().len() * 3);
     let mut indices = Vec::with_capacity(mesh.triangles().len() * 3);
     for i in 0..mesh.triangles().len() {

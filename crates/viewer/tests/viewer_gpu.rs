@@ -1,5 +1,6 @@
 //! Image tests of the viewer's renderer. They need a GPU adapter (Mesa's lavapipe will do:
-//! `WGPU_BACKEND=vulkan`), so they sit behind the `gpu-snapshots` feature:
+//! `WGPU_BACKEND=vulkan`; so will llvmpipe through GL: `WGPU_BACKEND=gl`), so they sit behind
+//! the `gpu-snapshots` feature:
 //!
 //! ```text
 //! cargo test -p viewer --features gpu-snapshots --test viewer_gpu
@@ -7,7 +8,10 @@
 //! ```
 //!
 //! Snapshots live in `crates/viewer/tests/snapshots/`; a failing comparison writes the new image
-//! and a diff next to the old one.
+//! and a diff next to the old one. The same reference images serve Vulkan and GL: the two
+//! rasterise the same triangles with the same shaders and differ only in a few edge pixels
+//! (measured: 3 to 21 pixels of a 1448 × 724 contact sheet differ by more than 1 %), which
+//! [`options`] allows for.
 #![cfg(feature = "gpu-snapshots")]
 
 use std::time::Instant;
@@ -17,11 +21,25 @@ use bake::scene::LoadedScene;
 use eframe::egui;
 use egui_kittest::{Harness, SnapshotOptions};
 use glam::{Quat, Vec3};
-use viewer::app::preview::{box_mesh, material, scene_document};
+use viewer::app::preview::scene_document;
+
 use viewer::render::offscreen::{Offscreen, render_contact_sheet};
 use viewer::render::{Extras, OrbitCamera, SceneModel, View};
 
-/// Software rasterisers differ in the last bit of a few edge pixels: allow a little.
+/// A box of `size` m centred on the origin, as the bake renders one (material 0).
+fn box_mesh(name: &str, size: [f64; 3]) -> bake::glb::Mesh {
+    let closed = blast_core::mesh::Mesh::cuboid(glam::DVec3::from_array(size)).unwrap();
+    bake::pipeline::flat_render_mesh(name, &closed, 0)
+}
+
+/// The bake's material `name`.
+fn material(name: &str) -> bake::glb::Material {
+    bake::pipeline::material(name).unwrap()
+}
+
+/// Software rasterisers (and Vulkan against GL on the same one) differ in the last bit of a few
+/// edge pixels: a pixel fails when its colour differs by more than `threshold` (egui_kittest's
+/// perceptual distance), and at most 400 may fail (0.1 % of the app's 1100 × 700 snapshot).
 fn options() -> SnapshotOptions {
     SnapshotOptions::new().threshold(2.0).max_failed_pixels(400)
 }
@@ -58,7 +76,7 @@ fn the_window_scene_renders_front_and_side() {
             ground: true,
         },
     );
-    let scene = gpu.upload(&model);
+    let scene = gpu.upload(&model).unwrap();
     let target = gpu.target([480, 320]);
     let mut nodes = Vec::new();
     model.pose_at(0.0, None, &mut nodes);
@@ -103,7 +121,7 @@ fn glass_is_transparent_head_on() {
         rotation: [0.0, 0.0, 0.0, 1.0],
     });
     let model = SceneModel::from_document(&doc, &Extras::default());
-    let scene = gpu.upload(&model);
+    let scene = gpu.upload(&model).unwrap();
     let target = gpu.target([200, 200]);
     let camera = OrbitCamera {
         target: [0.0; 3],
@@ -131,6 +149,20 @@ fn glass_is_transparent_head_on() {
     assert_ne!(
         bg_with, bg_without,
         "the glass is visible over the background"
+    );
+    // The material's alpha is honoured: a more opaque glass hides more of the brick.
+    let mut opaque_doc = doc.clone();
+    opaque_doc.materials[1].base_color[3] = 0.85;
+    let model = SceneModel::from_document(&opaque_doc, &Extras::default());
+    let denser = gpu.upload(&model).unwrap();
+    let mut nodes = Vec::new();
+    model.pose_at(0.0, None, &mut nodes);
+    let c = centre(&gpu.render_image(&target, &denser, &nodes, &camera).unwrap());
+    let redness = |p: [u8; 4]| i32::from(p[0]) - i32::from(p[2]);
+    assert!(
+        redness(c) + 10 < redness(a),
+        "alpha 0.85 glass hides more of the brick than alpha {}: {c:?} vs {a:?}",
+        doc.materials[1].base_color[3]
     );
 }
 
@@ -217,7 +249,7 @@ fn the_app_draws_the_scene_through_the_paint_callback() {
         egui_kittest::wgpu::default_wgpu_setup(),
         eframe::egui_wgpu::RendererOptions::PREDICTABLE,
     );
-    viewer::render::egui_glue::install(&render_state, 1);
+    viewer::render::egui_glue::install(&render_state, 1).expect("the renderer installs");
     let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state);
     let settings = viewer::app::Settings {
         mode: viewer::app::Mode::Blast,
@@ -252,7 +284,7 @@ fn frame_times_with_many_fragments() {
                 ground: true,
             },
         );
-        let scene = gpu.upload(&model);
+        let scene = gpu.upload(&model).unwrap();
         let target = gpu.target([1280, 720]);
         let camera = OrbitCamera::framing(model.bounds, View::Perspective);
         let mut nodes = Vec::new();
@@ -340,4 +372,70 @@ fn the_baked_window_renders_as_a_contact_sheet() {
         std::fs::create_dir_all(&dir).unwrap();
         sheet.save(dir.join(format!("{name}.png"))).unwrap();
     }
+}
+
+/// The fraction of pixels that differ by more than 8 of 255 in some channel between two
+/// same-sized images, leaving out the top-left `mask` (the tiles' time labels, which differ
+/// by design).
+fn changed_fraction(a: &image::RgbaImage, b: &image::RgbaImage, mask: [u32; 2]) -> f64 {
+    let mut changed = 0usize;
+    let mut counted = 0usize;
+    for (x, y, p) in a.enumerate_pixels() {
+        if x < mask[0] && y < mask[1] {
+            continue;
+        }
+        counted += 1;
+        let q = b.get_pixel(x, y);
+        if p.0.iter().zip(q.0).any(|(&u, v)| u.abs_diff(v) > 8) {
+            changed += 1;
+        }
+    }
+    changed as f64 / counted as f64
+}
+
+/// Issue 16 §4: the contact sheet shows what happened. The camera frames the moving shards,
+/// not the static wall, so between the first and the last tile of the default scene's side
+/// view (the pane whole, then the shards gone from it) a good part of the picture changes.
+/// Before the fix, framed on the whole rest scene, under 1 % of a tile changed (0.14 %).
+#[test]
+fn the_window_side_sheet_shows_the_shards_move() {
+    let scene = LoadedScene::open("window").unwrap();
+    let baked = bake::simulate(&scene, &bake::Overrides::default(), |_| {}).unwrap();
+    let doc = baked.to_document();
+    let charges: Vec<([f32; 3], f32)> = scene
+        .scene
+        .charges
+        .iter()
+        .map(|c| (c.position.map(|x| x as f32), (0.05 * c.mass.cbrt()) as f32))
+        .collect();
+    // The bake's own tile size (`bake-gpu --frames 6 --view side`).
+    let tile = [480u32, 360];
+    let t0 = std::time::Instant::now();
+    for view in [View::Side, View::Front] {
+        let sheet = render_contact_sheet(&doc, &charges, 6, view, tile).unwrap();
+        let crop = |i: u32| {
+            image::imageops::crop_imm(
+                &sheet,
+                (i % 3) * (tile[0] + 4),
+                (i / 3) * (tile[1] + 4),
+                tile[0],
+                tile[1],
+            )
+            .to_image()
+        };
+        let labels = viewer::render::label::size("t = 000.0 ms", 2);
+        let f = changed_fraction(&crop(0), &crop(5), labels);
+        eprintln!(
+            "TILE CHANGE {}: {:.1} % of a tile changes between the first and the last frame",
+            view.name(),
+            f * 100.0
+        );
+        assert!(
+            f >= 0.05,
+            "{}: only {:.2} % of the tile changed",
+            view.name(),
+            f * 100.0
+        );
+    }
+    eprintln!("two sheets in {:.1} s", t0.elapsed().as_secs_f64());
 }

@@ -143,7 +143,7 @@ pub struct BlastMode {
     /// The simulated pulses, parallel to the document's nodes (empty for a preview or a file).
     pulses: Arc<Vec<Option<BodyPulses>>>,
     /// The plotted pulses of the selected body, cached: (model id, node, panel choice).
-    pulse_plot: Option<((u64, usize, Option<usize>), plots::PulsePlot)>,
+    pulse_plot: Option<(plots::PulsePlotKey, plots::PulsePlot)>,
     /// The panel chosen for the single-panel plot (an index into the body's struck panels).
     pub chosen_panel: Option<usize>,
     pending: Vec<Result<String, String>>,

@@ -129,11 +129,15 @@ impl BlastMode {
         if self
             .pulse_plot
             .as_ref()
-            .is_some_and(|((id, n, _), _)| *id != self.model_id || *n != node)
+            .is_some_and(|(k, _)| k.model != self.model_id || k.node != node)
         {
             self.chosen_panel = None;
         }
-        let key = (self.model_id, node, self.chosen_panel);
+        let key = PulsePlotKey {
+            model: self.model_id,
+            node,
+            panel: self.chosen_panel,
+        };
         if self.pulse_plot.as_ref().is_none_or(|(k, _)| *k != key) {
             let plot = PulsePlot::new(&model.nodes[node].name, pulses, self.chosen_panel);
             self.pulse_plot = Some((key, plot));
@@ -189,6 +193,14 @@ impl BlastMode {
             self.chosen_panel = Some(chosen);
         }
     }
+}
+
+/// What a cached [`PulsePlot`] was made for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct PulsePlotKey {
+    model: u64,
+    node: usize,
+    panel: Option<usize>,
 }
 
 /// Samples per plotted pulse.
@@ -307,8 +319,10 @@ mod tests {
     #[test]
     fn every_named_explosive_gives_its_own_tnt_mass() {
         use blast_core::explosive::Explosive;
-        let mut mode = BlastMode::default();
-        mode.loaded = Some(LoadedScene::open("window").unwrap());
+        let mut mode = BlastMode {
+            loaded: Some(LoadedScene::open("window").unwrap()),
+            ..Default::default()
+        };
         for e in Explosive::NAMED {
             let s = mode.loaded.as_mut().unwrap();
             s.scene.charges[0].explosive = bake::scene::ExplosiveSpec::Name(e.key().into());
