@@ -216,7 +216,8 @@ pub struct PulsePlot {
     pub pressure: Vec<[f64; 2]>,
     /// The chosen panel, an index into [`BodyPulses::panels`] and [`Self::panel_labels`].
     pub panel: usize,
-    /// One line per struck panel: index, peak, incidence, C_r, shadowed.
+    /// One line per struck panel: index, peak, strike time, duration, clearing time, incidence,
+    /// C_r, shadowed.
     pub panel_labels: Vec<String>,
     /// What the body received.
     pub summary: String,
@@ -239,10 +240,12 @@ impl PulsePlot {
             .map(|p| {
                 let s = &p.strike;
                 format!(
-                    "panel {}: {:.1} kPa at {:.2} ms, {:.0}°, C_r {:.2}{}",
+                    "panel {}: {:.1} kPa at {:.2} ms for {:.2} ms, clearing {:.2} ms, {:.0}°, C_r {:.2}{}",
                     p.panel,
                     s.pulse.peak() / 1e3,
                     s.time * 1e3,
+                    s.pulse.end() * 1e3,
+                    s.clearing_time * 1e3,
                     s.cos_incidence.clamp(-1.0, 1.0).acos().to_degrees(),
                     s.reflection_coefficient,
                     if s.shadowed { ", shadowed" } else { "" }
