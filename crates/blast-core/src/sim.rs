@@ -145,17 +145,31 @@ pub struct ReceivedImpulse {
 #[derive(Clone, Debug)]
 pub struct World {
     params: SimParams,
-    loader: BlastLoader,
+    /// One loader per charge, each with its own front; loader time is time since that
+    /// charge's detonation.
+    charges: Vec<Detonation>,
+    /// Time since the world's start, s (the first detonation is at 0 in [`World::new`]).
+    time: f64,
     bodies: Vec<RigidBody>,
     received: Vec<ReceivedImpulse>,
-    /// The loader's handle of each body, by body index.
+    /// The loaders' handle of each body, by body index (the same in every loader).
     handles: Vec<BodyHandle>,
     poses: Vec<Pose>,
-    /// The loader's output of a step.
+    /// A loader's output of a step.
     loads: Vec<(BodyHandle, BodyLoad)>,
-    /// The same, one per body (zero for a body not loaded in the step).
+    /// The sum over the charges, one per body (zero for a body not loaded in the step).
     body_loads: Vec<BodyLoad>,
+    /// Whether `body_loads[i]` holds a load of this step.
+    loaded: Vec<bool>,
     fixed: Vec<bool>,
+}
+
+/// One charge of a [`World`]: its loader and when it goes off.
+#[derive(Clone, Debug)]
+struct Detonation {
+    loader: BlastLoader,
+    /// Detonation time, s since the world's start.
+    at: f64,
 }
 
 impl World {
@@ -164,16 +178,48 @@ impl World {
     /// # Errors
     /// [`BlastError::InvalidParameter`] for invalid parameters or charge.
     pub fn new(charge: Charge, params: SimParams) -> Result<Self, BlastError> {
+        Self::with_charges(&[(charge, 0.0)], params)
+    }
+
+    /// An empty world with several charges, each `(charge, detonation time s)`; time 0 is the
+    /// world's start.
+    ///
+    /// Each charge has its own front and loader: every panel is struck by each front at that
+    /// front's own time, with that charge's pulse, and the panel's pressure is the sum of the
+    /// pulses (linear superposition). What that leaves out: the fronts do not interact — a
+    /// second shock running through air the first one has compressed and set moving travels
+    /// faster and arrives stronger, where two fronts meet they reflect off each other (a Mach
+    /// stem between them), and near the charges the peak of two coincident shocks is more than
+    /// the sum of their overpressures. Each charge's blast shadows are cast from its own centre.
+    ///
+    /// # Errors
+    /// [`BlastError::InvalidParameter`] for invalid parameters or charges, `"charges"` for an
+    /// empty list, `"detonation_time_s"` for a time that is not finite and ≥ 0.
+    pub fn with_charges(charges: &[(Charge, f64)], params: SimParams) -> Result<Self, BlastError> {
         params.validate()?;
+        if charges.is_empty() {
+            return Err(BlastError::invalid("charges", 0.0, "at least one charge"));
+        }
+        let charges = charges
+            .iter()
+            .map(|&(charge, at)| {
+                Ok(Detonation {
+                    loader: BlastLoader::new(charge, params.loading)?,
+                    at: non_negative("detonation_time_s", at)?,
+                })
+            })
+            .collect::<Result<Vec<_>, BlastError>>()?;
         Ok(Self {
             params,
-            loader: BlastLoader::new(charge, params.loading)?,
+            charges,
+            time: 0.0,
             bodies: Vec::new(),
             received: Vec::new(),
             handles: Vec::new(),
             poses: Vec::new(),
             loads: Vec::new(),
             body_loads: Vec::new(),
+            loaded: Vec::new(),
             fixed: Vec::new(),
         })
     }
@@ -226,10 +272,18 @@ impl World {
     ) -> Result<usize, BlastError> {
         let body = RigidBody::new(mass, pose)?;
         shape.center_of_mass = body.local_center_of_mass();
-        let handle = self.loader.add_body(shape, &body.pose())?;
         let id = self.bodies.len();
-        // A world never removes bodies, so its loader fills its slots in order: a body's slot is
-        // its index (which `step` relies on to look poses up).
+        let (last, rest) = self.charges.split_last_mut().ok_or(BlastError::invalid(
+            "charges",
+            0.0,
+            "at least one charge",
+        ))?;
+        for d in rest {
+            d.loader.add_body(shape.clone(), &body.pose())?;
+        }
+        let handle = last.loader.add_body(shape, &body.pose())?;
+        // A world never removes bodies, so each loader fills its slots in order: a body's slot
+        // is its index in every loader (which `step` relies on to look poses up).
         debug_assert_eq!(handle.index() as usize, id);
         self.handles.push(handle);
         self.bodies.push(body);
@@ -275,18 +329,37 @@ impl World {
     /// # Errors
     /// [`BlastError::InvalidParameter`] for a `dt` that is not finite and > 0.
     pub fn step(&mut self, dt: f64) -> Result<(), BlastError> {
-        let t0 = self.loader.time();
+        let dt = crate::error::positive("dt_s", dt)?;
+        let t0 = self.time;
+        let t1 = t0 + dt;
         self.poses.clear();
         self.poses.extend(self.bodies.iter().map(RigidBody::pose));
         let poses = &self.poses;
-        self.loader
-            .step(dt, |h| poses[h.index() as usize], &mut self.loads)?;
         self.body_loads.clear();
         self.body_loads
             .resize(self.bodies.len(), BodyLoad::default());
-        for &(h, load) in &self.loads {
-            self.body_loads[h.index() as usize] = load;
+        self.loaded.clear();
+        self.loaded.resize(self.bodies.len(), false);
+        for d in &mut self.charges {
+            if t1 <= d.at {
+                continue;
+            }
+            // The step of the detonation starts at the detonation.
+            let local_dt = if t0 >= d.at { dt } else { t1 - d.at };
+            d.loader
+                .step(local_dt, |h| poses[h.index() as usize], &mut self.loads)?;
+            for &(h, load) in &self.loads {
+                let i = h.index() as usize;
+                if self.loaded[i] {
+                    self.body_loads[i].impulse += load.impulse;
+                    self.body_loads[i].angular_impulse += load.angular_impulse;
+                } else {
+                    self.body_loads[i] = load;
+                    self.loaded[i] = true;
+                }
+            }
         }
+        self.time = t1;
         let p = &self.params;
         for (i, body) in self.bodies.iter_mut().enumerate() {
             let load = self.body_loads[i];
@@ -296,18 +369,19 @@ impl World {
             if self.fixed[i] {
                 continue;
             }
-            let status = self.loader.status(handle)?;
-            if p.hold_until_struck && status == LoadingStatus::Waiting {
+            let (waiting, ballistic) = phase(&self.charges, handle, t0)?;
+            if p.hold_until_struck && waiting {
                 continue;
             }
-            // Ballistic from the first step that starts after the last pulse ended.
-            let ballistic = matches!(status, LoadingStatus::Finished { at, .. } if at <= t0);
             let drag = if ballistic && p.damping > 0.0 {
                 let v = body.linear_velocity();
                 let speed = v.length();
                 if speed > 0.0 {
-                    let area =
-                        projected_area(self.loader.panels(handle)?, body.rotation(), v / speed);
+                    let area = projected_area(
+                        self.charges[0].loader.panels(handle)?,
+                        body.rotation(),
+                        v / speed,
+                    );
                     p.damping * 0.5 * p.air_density * p.drag_coefficient * area
                 } else {
                     0.0
@@ -332,14 +406,15 @@ impl World {
         Ok(())
     }
 
-    /// Time since detonation, s.
+    /// Time since the world's start, s (since the detonation, for a world of one charge).
     pub fn time(&self) -> f64 {
-        self.loader.time()
+        self.time
     }
 
-    /// The front: `(radius m, time s)` (see [`BlastLoader::front`]).
+    /// The first charge's front: `(radius m, time s since its detonation)` (see
+    /// [`BlastLoader::front`]; [`Self::loader_of`] has the others').
     pub fn front(&self) -> (f64, f64) {
-        self.loader.front()
+        self.charges[0].loader.front()
     }
 
     /// The parameters.
@@ -347,15 +422,41 @@ impl World {
         &self.params
     }
 
-    /// The charge.
+    /// The first charge.
     pub fn charge(&self) -> &Charge {
-        self.loader.charge()
+        self.charges[0].loader.charge()
     }
 
-    /// The loading engine (panel records, statuses); [`Self::body_handle`] gives a body's
-    /// handle in it.
+    /// How many charges there are.
+    pub fn charge_count(&self) -> usize {
+        self.charges.len()
+    }
+
+    /// Every charge with its detonation time, s.
+    pub fn charges(&self) -> impl ExactSizeIterator<Item = (&Charge, f64)> + '_ {
+        self.charges.iter().map(|d| (d.loader.charge(), d.at))
+    }
+
+    /// The first charge's loading engine (panel records, statuses); [`Self::body_handle`] gives
+    /// a body's handle in it.
     pub fn loader(&self) -> &BlastLoader {
-        &self.loader
+        &self.charges[0].loader
+    }
+
+    /// The loader of charge `k` (its times count from that charge's detonation) and its
+    /// detonation time.
+    ///
+    /// # Errors
+    /// [`BlastError::UnknownIndex`] if there is no charge `k`.
+    pub fn loader_of(&self, k: usize) -> Result<(&BlastLoader, f64), BlastError> {
+        self.charges
+            .get(k)
+            .map(|d| (&d.loader, d.at))
+            .ok_or(BlastError::UnknownIndex {
+                what: "charge",
+                index: k,
+                len: self.charges.len(),
+            })
     }
 
     /// The loader's handle of body `i`, for the queries of [`Self::loader`].
@@ -423,7 +524,33 @@ impl World {
     /// # Errors
     /// [`BlastError::UnknownIndex`] if there is none.
     pub fn loading_status(&self, i: usize) -> Result<LoadingStatus, BlastError> {
-        self.loader.status(self.body_handle(i)?)
+        let h = self.body_handle(i)?;
+        // Times in the world's clock; `Waiting` until some front struck it, `Finished` once
+        // every charge has gone off and finished with it.
+        let mut since: Option<f64> = None;
+        let mut end: f64 = 0.0;
+        let mut all_finished = true;
+        for d in &self.charges {
+            match d.loader.status(h)? {
+                LoadingStatus::Waiting => all_finished = false,
+                LoadingStatus::Loading { since: s } => {
+                    all_finished = false;
+                    since = Some(since.map_or(s + d.at, |x: f64| x.min(s + d.at)));
+                }
+                LoadingStatus::Finished { since: s, at } => {
+                    if let Some(s) = s {
+                        since = Some(since.map_or(s + d.at, |x: f64| x.min(s + d.at)));
+                    }
+                    end = end.max(at + d.at);
+                    all_finished &= self.time > d.at || d.at == 0.0;
+                }
+            }
+        }
+        Ok(match (all_finished, since) {
+            (true, since) => LoadingStatus::Finished { since, at: end },
+            (false, Some(since)) => LoadingStatus::Loading { since },
+            (false, None) => LoadingStatus::Waiting,
+        })
     }
 
     /// When body `i` finished loading (the end of its last pulse, s), if it has.
@@ -439,7 +566,9 @@ impl World {
 
     /// True when every body has finished loading.
     pub fn all_loaded(&self) -> bool {
-        self.loader.all_finished()
+        self.charges
+            .iter()
+            .all(|d| (self.time > d.at || d.at == 0.0) && d.loader.all_finished())
     }
 
     /// The panels of body `i`, body-local.
@@ -447,17 +576,64 @@ impl World {
     /// # Errors
     /// [`BlastError::UnknownIndex`] if there is none.
     pub fn panels(&self, i: usize) -> Result<&[Panel], BlastError> {
-        self.loader.panels(self.body_handle(i)?)
+        self.charges[0].loader.panels(self.body_handle(i)?)
     }
 
-    /// Panel `panel` of body `body`: its strike (pulse, time, angle) and received impulse, for
-    /// plotting a pressure–time history (`strike.pulse.pressure(t − strike.time)`).
+    /// Panel `panel` of body `body` under the first charge: its strike (pulse, time, angle) and
+    /// received impulse, for plotting a pressure–time history
+    /// (`strike.pulse.pressure(t − strike.time)`). See [`Self::panel_record_of`].
     ///
     /// # Errors
     /// [`BlastError::UnknownIndex`] if there is none.
     pub fn panel_record(&self, body: usize, panel: usize) -> Result<PanelRecord, BlastError> {
-        self.loader.panel_record(self.body_handle(body)?, panel)
+        self.panel_record_of(0, body, panel)
     }
+
+    /// Panel `panel` of body `body` under charge `charge`, with the strike time in the world's
+    /// clock (the charge's detonation time added).
+    ///
+    /// # Errors
+    /// [`BlastError::UnknownIndex`] if there is no such charge, body or panel.
+    pub fn panel_record_of(
+        &self,
+        charge: usize,
+        body: usize,
+        panel: usize,
+    ) -> Result<PanelRecord, BlastError> {
+        let (loader, at) = self.loader_of(charge)?;
+        let mut record = loader.panel_record(self.body_handle(body)?, panel)?;
+        if let Some(s) = &mut record.strike {
+            s.time += at;
+        }
+        Ok(record)
+    }
+}
+
+/// Whether body `h` is still waiting for its first strike (every charge), and whether it is
+/// ballistic at `t0` (struck by some charge, and no pulse of any charge on it after `t0`).
+fn phase(charges: &[Detonation], h: BodyHandle, t0: f64) -> Result<(bool, bool), BlastError> {
+    let mut waiting = true;
+    let mut loading = false;
+    let mut finished = false;
+    for d in charges {
+        match d.loader.status(h)? {
+            LoadingStatus::Waiting => {}
+            LoadingStatus::Loading { .. } => {
+                waiting = false;
+                loading = true;
+            }
+            // Ballistic from the first step that starts after the last pulse ended.
+            LoadingStatus::Finished { at, .. } => {
+                waiting = false;
+                if at + d.at <= t0 {
+                    finished = true;
+                } else {
+                    loading = true;
+                }
+            }
+        }
+    }
+    Ok((waiting, finished && !loading))
 }
 
 #[cfg(test)]
@@ -502,5 +678,128 @@ mod tests {
         let mut p = SimParams::DEFAULT;
         p.damping = -1.0;
         assert!(World::new(Charge::new(DVec3::ZERO, 1.0, Burst::FreeAir).unwrap(), p).is_err());
+    }
+
+    /// A heavy 1 m pane (it hardly moves, so the two charges load the same geometry) facing +z
+    /// at z = 3 m, with `charges`.
+    fn heavy_pane(charges: &[(Charge, f64)]) -> (World, usize) {
+        let mut w = World::with_charges(charges, SimParams::DEFAULT).unwrap();
+        let id = w
+            .add_body(
+                &Mesh::pane(1.0, 1.0, 0.02).unwrap(),
+                1e9,
+                PanelGranularity::Subdivide { max_area: 0.01 },
+                Pose::new(DVec3::Z * 3.0, DQuat::IDENTITY),
+            )
+            .unwrap();
+        (w, id)
+    }
+
+    fn run(w: &mut World, until: f64) {
+        while w.time() < until {
+            w.step(1e-5).unwrap();
+        }
+    }
+
+    #[test]
+    fn two_charges_superpose_each_with_its_own_front_and_time() {
+        let a = Charge::new(DVec3::new(-1.0, 0.0, 6.0), 1.0, Burst::FreeAir).unwrap();
+        let b = Charge::new(DVec3::new(1.5, 0.0, 5.0), 0.5, Burst::FreeAir).unwrap();
+        let delay = 1e-3;
+        let (mut both, id) = heavy_pane(&[(a, 0.0), (b, delay)]);
+        let (mut only_a, ia) = heavy_pane(&[(a, 0.0)]);
+        let (mut only_b, ib) = heavy_pane(&[(b, 0.0)]);
+        run(&mut both, 0.03);
+        run(&mut only_a, 0.03);
+        run(&mut only_b, 0.03 - delay);
+        assert!(both.all_loaded() && only_a.all_loaded() && only_b.all_loaded());
+        // The impulses add (the pane moves by micrometres, so the geometry is the same).
+        let sum = only_a.received_impulse(ia).unwrap().linear
+            + only_b.received_impulse(ib).unwrap().linear;
+        let got = both.received_impulse(id).unwrap().linear;
+        assert!(
+            (got - sum).length() <= 1e-6 * sum.length(),
+            "{got} against {sum}"
+        );
+        // Each front strikes each panel at its own time: charge b's strikes are b's alone
+        // shifted by the delay, and their order on every panel is the order the detonation
+        // times and the arrival times from the curves give.
+        let (mut b_first, mut n) = (0, 0);
+        for k in 0..both.panels(id).unwrap().len() {
+            // The back face and the edges are not struck.
+            let (Some(sa), Some(sb)) = (
+                both.panel_record_of(0, id, k).unwrap().strike,
+                both.panel_record_of(1, id, k).unwrap().strike,
+            ) else {
+                continue;
+            };
+            n += 1;
+            let alone = only_b.panel_record(ib, k).unwrap().strike.unwrap();
+            // (The front's predictor–corrector runs on each loader's own step grid, which the
+            // detonation shifts: strike times agree to well under a microsecond.)
+            assert!((sb.time - (alone.time + delay)).abs() < 1e-7, "panel {k}");
+            let arrival =
+                |c: &Charge, at: f64, d: f64| at + c.parameters_at(d).unwrap().arrival_time;
+            let (ta, tb) = (
+                arrival(&a, 0.0, sa.distance),
+                arrival(&b, delay, sb.distance),
+            );
+            if (ta - tb).abs() > 1e-4 {
+                assert_eq!(sa.time < sb.time, ta < tb, "panel {k}: {sa:?} {sb:?}");
+            }
+            b_first += usize::from(sb.time < sa.time);
+        }
+        // The geometry makes the order differ across the pane (b is nearer the +x side).
+        assert!(n >= 100, "{n} panels struck by both");
+        assert!(
+            b_first > 0 && b_first < n,
+            "{b_first} of {n} panels struck first by b"
+        );
+        assert_eq!(both.charge_count(), 2);
+        assert_eq!(both.charges().nth(1).unwrap().1, delay);
+    }
+
+    #[test]
+    fn nothing_happens_before_a_late_detonation() {
+        let c = Charge::new(DVec3::new(0.0, 0.0, 6.0), 1.0, Burst::FreeAir).unwrap();
+        let (mut w, id) = heavy_pane(&[(c, 0.01)]);
+        let arrival = 0.01 + c.parameters_at(3.0).unwrap().arrival_time;
+        run(&mut w, arrival - 2e-4);
+        assert_eq!(w.loading_status(id).unwrap(), LoadingStatus::Waiting);
+        assert_eq!(w.received_impulse(id).unwrap().linear, DVec3::ZERO);
+        assert!(!w.all_loaded());
+        run(&mut w, 0.04);
+        let since = match w.loading_status(id).unwrap() {
+            LoadingStatus::Finished { since, .. } => since.unwrap(),
+            other => panic!("{other:?}"),
+        };
+        assert!((since - arrival).abs() < 1e-4, "{since} against {arrival}");
+        assert!(w.received_impulse(id).unwrap().linear.z < 0.0);
+    }
+
+    #[test]
+    fn bad_charge_lists_are_refused() {
+        let c = Charge::new(DVec3::Z, 1.0, Burst::FreeAir).unwrap();
+        for at in [-1e-3, f64::NAN, f64::INFINITY] {
+            let e = World::with_charges(&[(c, 0.0), (c, at)], SimParams::DEFAULT).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    BlastError::InvalidParameter {
+                        parameter: "detonation_time_s",
+                        ..
+                    }
+                ),
+                "{e:?}"
+            );
+        }
+        let e = World::with_charges(&[], SimParams::DEFAULT).unwrap_err();
+        assert!(matches!(
+            e,
+            BlastError::InvalidParameter {
+                parameter: "charges",
+                ..
+            }
+        ));
     }
 }
