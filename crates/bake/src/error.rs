@@ -72,8 +72,8 @@ pub enum BakeError {
         /// The name given, and the names that would have been accepted.
         error: blast_core::explosive::UnknownExplosive,
     },
-    /// More charges than the simulation takes.
-    #[error("{scene}: the simulation takes one charge; this scene has {count}")]
+    /// More charges than the simulation takes ([`crate::pipeline::MAX_CHARGES`]).
+    #[error("{scene}: the simulation takes at most 16 charges; this scene has {count}")]
     TooManyCharges {
         /// The scene.
         scene: String,

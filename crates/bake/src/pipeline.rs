@@ -13,8 +13,10 @@
 //!    pane gives, starting the cracks at the point of the pane nearest the charge; the manual
 //!    mode uses the scene's parameters. Every fragment becomes an extruded shard, a rigid body
 //!    of its own with the fracture crate's exact mass properties.
-//! 3. The bodies go into a [`World`]; fixed objects (walls, frames) take no load and do not move,
-//!    but they cast blast shadows. The world is stepped at the loading time step until every
+//! 3. The bodies go into a [`World`] with every charge (each with its own front and detonation
+//!    time; the pulses on a panel add, see [`World::with_charges`] for what that superposition
+//!    leaves out); fixed objects (walls, frames) take no load and do not move, but they cast
+//!    blast shadows. The world is stepped at the loading time step until every
 //!    body has finished loading, then at the ballistic time step, and every body's pose is
 //!    sampled at the output frame rate.
 
@@ -266,30 +268,50 @@ fn expand(scene: &LoadedScene) -> Vec<Instance<'_>> {
     out
 }
 
-fn charge_of(scene: &LoadedScene) -> Result<Charge, BakeError> {
-    let Some(c) = scene.scene.charges.first() else {
+/// Every charge of the scene as blast-core sees it (TNT equivalent) with its detonation time.
+fn charges_of(scene: &LoadedScene) -> Result<Vec<(Charge, f64)>, BakeError> {
+    if scene.scene.charges.is_empty() {
         return Err(SceneError::Invalid {
             scene: scene.source.clone(),
             problem: "the scene needs at least one [[charges]] entry".into(),
         }
         .into());
-    };
-    let explosive = c.explosive().map_err(|error| BakeError::UnknownExplosive {
-        scene: scene.source.clone(),
-        index: 0,
-        error,
-    })?;
-    let burst = match c.burst {
-        BurstSpec::FreeAir => Burst::FreeAir,
-        BurstSpec::Surface => Burst::Surface,
-    };
-    let w = explosive
-        .validate()
-        .map_err(|e| BakeError::blast(&scene.source, "charges[0]", e))?
-        .tnt_equivalent_mass(c.mass);
-    Charge::new(DVec3::from_array(c.position), w, burst)
-        .map_err(|e| BakeError::blast(&scene.source, "charges[0]", e))
+    }
+    if scene.scene.charges.len() > MAX_CHARGES {
+        return Err(BakeError::TooManyCharges {
+            scene: scene.source.clone(),
+            count: scene.scene.charges.len(),
+        });
+    }
+    scene
+        .scene
+        .charges
+        .iter()
+        .enumerate()
+        .map(|(index, c)| {
+            let at = format!("charges[{index}]");
+            let explosive = c.explosive().map_err(|error| BakeError::UnknownExplosive {
+                scene: scene.source.clone(),
+                index,
+                error,
+            })?;
+            let burst = match c.burst {
+                BurstSpec::FreeAir => Burst::FreeAir,
+                BurstSpec::Surface => Burst::Surface,
+            };
+            let w = explosive
+                .validate()
+                .map_err(|e| BakeError::blast(&scene.source, &at, e))?
+                .tnt_equivalent_mass(c.mass);
+            let charge = Charge::new(DVec3::from_array(c.position), w, burst)
+                .map_err(|e| BakeError::blast(&scene.source, &at, e))?;
+            Ok((charge, c.detonation_time))
+        })
+        .collect()
 }
+
+/// The most charges a scene may have (each has its own loader over every body).
+pub const MAX_CHARGES: usize = 16;
 
 /// The object's closed mesh in its own frame.
 fn object_mesh(scene: &LoadedScene, spec: &ObjectSpec) -> Result<Mesh, BakeError> {
@@ -411,20 +433,15 @@ pub fn simulate(
             "a number of seconds in (0, 60]",
         ));
     }
-    if scene.scene.charges.len() > 1 {
-        return Err(BakeError::TooManyCharges {
-            scene: scene.source.clone(),
-            count: scene.scene.charges.len(),
-        });
-    }
-    let charge = charge_of(scene)?;
+    let charges = charges_of(scene)?;
     let mut params = SimParams::DEFAULT;
     params.gravity = DVec3::from_array(sim_spec.gravity);
     params.air_density = sim_spec.air_density;
     params.damping = sim_spec.damping;
     params.loading.occlusion = sim_spec.occlusion;
-    let mut world =
-        World::new(charge, params).map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
+    let mut world = World::with_charges(&charges, params)
+        .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
+    let blast_charges: Vec<Charge> = charges.iter().map(|c| c.0).collect();
 
     let materials = materials();
     let mut meshes: Vec<glb::Mesh> = Vec::new();
@@ -436,7 +453,10 @@ pub fn simulate(
     for inst in &instances {
         let spec = inst.spec;
         let mesh = object_mesh(scene, spec)?;
-        if contains(&mesh, &inst.pose, charge.position) {
+        if let Some(charge) = blast_charges
+            .iter()
+            .find(|c| contains(&mesh, &inst.pose, c.position))
+        {
             return Err(BakeError::ChargeInside {
                 scene: scene.source.clone(),
                 position: charge.position.to_array(),
@@ -454,7 +474,7 @@ pub fn simulate(
                 name: inst.name.as_str(),
                 spec,
                 pose: &inst.pose,
-                charge: &charge,
+                charges: &blast_charges,
                 seed,
                 density,
                 material,

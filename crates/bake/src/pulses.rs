@@ -16,13 +16,16 @@ use blast_core::sim::World;
 /// One struck panel: its area, body-local normal, the strike and what it received.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PanelPulse {
+    /// The charge whose front struck it (an index into the scene's charges).
+    pub charge: usize,
     /// The panel's index in its body.
     pub panel: usize,
     /// Area, m².
     pub area: f64,
     /// Outward normal in the body's frame.
     pub normal: DVec3,
-    /// The strike: time, pulse, distance, incidence, reflection coefficient, clearing.
+    /// The strike: time (s since the start, the charge's detonation time included), pulse,
+    /// distance, incidence, reflection coefficient, clearing.
     pub strike: PanelStrike,
     /// Impulse per unit area the loader delivered, Pa·s.
     pub received: f64,
@@ -40,10 +43,11 @@ impl PanelPulse {
     }
 }
 
-/// Every struck panel of one body, and the impulse the body received.
+/// Every strike on one body's panels (one per panel and charge), and the impulse the body
+/// received.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct BodyPulses {
-    /// The struck panels, in panel order.
+    /// The strikes, by charge, then in panel order.
     pub panels: Vec<PanelPulse>,
     /// How many panels the body has (struck or not).
     pub panel_count: usize,
@@ -58,20 +62,22 @@ impl BodyPulses {
             return None;
         }
         let panels = world.panels(body).ok()?;
-        let struck = panels
-            .iter()
-            .enumerate()
-            .filter_map(|(k, p)| {
-                let record = world.panel_record(body, k).ok()?;
-                Some(PanelPulse {
-                    panel: k,
-                    area: p.area,
-                    normal: p.normal,
-                    strike: record.strike?,
-                    received: record.received,
-                })
-            })
-            .collect();
+        let mut struck = Vec::new();
+        for charge in 0..world.charge_count() {
+            for (k, p) in panels.iter().enumerate() {
+                let record = world.panel_record_of(charge, body, k).ok()?;
+                if let Some(strike) = record.strike {
+                    struck.push(PanelPulse {
+                        charge,
+                        panel: k,
+                        area: p.area,
+                        normal: p.normal,
+                        strike,
+                        received: record.received,
+                    });
+                }
+            }
+        }
         Some(Self {
             panels: struck,
             panel_count: panels.len(),
@@ -262,6 +268,7 @@ mod tests {
             shadowed: false,
         };
         let p = PanelPulse {
+            charge: 0,
             panel: 0,
             area: 2.0,
             normal: DVec3::Z,

@@ -52,6 +52,10 @@ pub struct ChargeSpec {
     /// `free-air` (spherical, default) or `surface` (hemispherical, on the ground).
     #[serde(default)]
     pub burst: BurstSpec,
+    /// When the charge goes off, s after the start (default 0). With several charges each
+    /// front strikes each panel at its own time and their pulses add.
+    #[serde(default)]
+    pub detonation_time: f64,
 }
 
 impl ChargeSpec {
@@ -370,6 +374,10 @@ pub const BUILT_IN: &[(&str, &str)] = &[
         "the window with air resistance x1000 (the paper's Fig. 15)",
     ),
     (
+        "two-charges",
+        "the window with two charges, the second 4 ms after the first: their pulses add",
+    ),
+    (
         "brick-wall",
         "a wall of individual bricks blown apart, blast shadows on (the paper's Fig. 7)",
     ),
@@ -384,6 +392,7 @@ pub fn built_in_source(name: &str) -> Option<&'static str> {
             "../../../assets/scenes/window-overdamped.toml"
         )),
         "brick-wall" => Some(include_str!("../../../assets/scenes/brick-wall.toml")),
+        "two-charges" => Some(include_str!("../../../assets/scenes/two-charges.toml")),
         _ => None,
     }
 }
@@ -507,6 +516,12 @@ impl LoadedScene {
             }
             if let Err(e) = c.explosive() {
                 return self.fail(format!("charges[{i}].explosive: {e}"));
+            }
+            if !(c.detonation_time.is_finite() && c.detonation_time >= 0.0) {
+                return self.fail(format!(
+                    "charges[{i}].detonation_time must be a finite number ≥ 0 s, got {}",
+                    c.detonation_time
+                ));
             }
         }
         let mut names = std::collections::BTreeSet::new();

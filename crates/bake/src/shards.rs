@@ -4,7 +4,14 @@
 //! the point of the pane nearest the charge gives the plate's peak bending stress; below the
 //! glass's breaking stress the pane holds, above it the Griffith length `a_c` times the scene's
 //! `crack_scale` is the pattern's crack length, and the cracks start at that nearest point. The
-//! manual mode takes the scene's crack length and origin instead. [`fracture::shatter()`] then
+//! manual mode takes the scene's crack length and origin instead.
+//!
+//! With several charges, each is judged on its own (the superposition of their pulses that
+//! moves the shards is the loader's, not the fracture's): the peak pressure is the largest, the
+//! crack length the shortest of the charges that break the pane, and every charge that breaks
+//! it starts cracks at its nearest point (one tree per charge, the strongest first; an origin
+//! within a crack length of an earlier one is dropped). The manual mode's default origin is the
+//! point nearest the strongest charge. [`fracture::shatter()`] then
 //! grows the pattern and turns every fragment into a shard with its prism mesh, render mesh
 //! and exact mass properties; this module places the shards in the scene and names them.
 
@@ -68,8 +75,8 @@ pub(crate) struct PaneJob<'a> {
     pub spec: &'a ObjectSpec,
     /// The pane's pose (its faces ±Z of its frame, centred).
     pub pose: &'a Pose,
-    /// The charge.
-    pub charge: &'a Charge,
+    /// The charges (at least one).
+    pub charges: &'a [Charge],
     /// Pattern seed.
     pub seed: u64,
     /// Density of the glass, kg/m³.
@@ -118,13 +125,25 @@ pub(crate) fn fracture_pane(
         fragments: 1,
         pattern_png: None,
     };
+    // The plain loads, strongest first (a stable sort: equal peaks keep the scene's order).
+    let mut loads = job
+        .charges
+        .iter()
+        .map(|c| coupling::pane_load(c, job.pose, width, height, thickness).map_err(blast))
+        .collect::<Result<Vec<_>, _>>()?;
+    loads.sort_by(|a, b| b.peak_pressure.total_cmp(&a.peak_pressure));
+    let Some(strongest) = loads.first() else {
+        return Err(BakeError::blast(
+            scene,
+            format!("object '{name}'"),
+            blast_core::BlastError::invalid("charges", 0.0, "at least one charge"),
+        ));
+    };
+    report.peak_pressure = strongest.peak_pressure;
     let Some(shape) = fracture_spec.pattern_shape() else {
-        let load =
-            coupling::pane_load(job.charge, job.pose, width, height, thickness).map_err(blast)?;
-        report.peak_pressure = load.peak_pressure;
         return Ok((report, None));
     };
-    let (crack_length, origin) = match fracture_spec {
+    let (crack_length, origins) = match fracture_spec {
         FractureSpec::None => return Ok((report, None)),
         FractureSpec::Coupled { crack_scale, .. } => {
             let pane = Pane {
@@ -140,37 +159,52 @@ pub(crate) fn fracture_pane(
                 crack_scale,
                 grid_resolution: GRID,
             };
-            let response = pane
-                .respond_to_charge(job.charge, job.pose, &coupling)
-                .map_err(|error| BakeError::Coupling {
-                    scene: scene.clone(),
-                    object: name.into(),
-                    error,
-                })?;
-            report.peak_pressure = response.load.peak_pressure;
-            let Some(seed) = response.seed else {
+            let mut seeds = Vec::new();
+            for charge in job.charges {
+                let response = pane
+                    .respond_to_charge(charge, job.pose, &coupling)
+                    .map_err(|error| BakeError::Coupling {
+                        scene: scene.clone(),
+                        object: name.into(),
+                        error,
+                    })?;
+                if let Some(seed) = response.seed {
+                    seeds.push((response.load.peak_pressure, seed));
+                }
+            }
+            seeds.sort_by(|a, b| b.0.total_cmp(&a.0));
+            let Some(crack_length) = seeds.iter().map(|s| s.1.crack_length).reduce(f64::min) else {
                 return Ok((report, None));
             };
-            report.griffith_crack_length = Some(seed.griffith_crack_length);
-            (seed.crack_length, seed.origin)
+            report.griffith_crack_length = seeds
+                .iter()
+                .map(|s| s.1.griffith_crack_length)
+                .reduce(f64::min);
+            let mut origins: Vec<DVec2> = Vec::new();
+            for (_, seed) in &seeds {
+                if origins
+                    .iter()
+                    .all(|o| o.distance(seed.origin) >= crack_length)
+                {
+                    origins.push(seed.origin);
+                }
+            }
+            (crack_length, origins)
         }
         FractureSpec::Manual {
             crack_length,
             origin,
             ..
         } => {
-            let load = coupling::pane_load(job.charge, job.pose, width, height, thickness)
-                .map_err(blast)?;
-            report.peak_pressure = load.peak_pressure;
             // Strictly inside the outline, as the fracture crate requires.
             let inset = 0.5 * width.max(height) / f64::from(GRID);
-            let origin = origin.map(DVec2::from_array).unwrap_or(load.nearest);
+            let origin = origin.map(DVec2::from_array).unwrap_or(strongest.nearest);
             (
                 crack_length,
-                origin.clamp(
+                vec![origin.clamp(
                     DVec2::splat(inset),
                     DVec2::new(width - inset, height - inset),
-                ),
+                )],
             )
         }
     };
@@ -178,7 +212,7 @@ pub(crate) fn fracture_pane(
         .map_err(|e| broken(fracture::FractureError::from(e).into()))?;
     let params = FractureParams {
         crack_length,
-        origins: vec![origin],
+        origins,
         branch_angle_deg: shape.branch_angle_deg,
         angle_variation_deg: shape.angle_variation_deg,
         wiggle_probability: shape.wiggle_probability,

@@ -261,6 +261,13 @@ fn bad_input_exits_2_with_one_line_and_writes_nothing() {
     std::fs::write(d.join("corrupt-mesh.toml"), "[[charges]]\nposition = [0.0, 1.0, 3.0]\nmass = 1.0\n[[objects]]\nname = 'thing'\nshape = { kind = 'gltf', path = 'bad.glb' }\n").unwrap();
     std::fs::write(d.join("missing-mesh.toml"), "[[charges]]\nposition = [0.0, 1.0, 3.0]\nmass = 1.0\n[[objects]]\nname = 'thing'\nshape = { kind = 'gltf', path = 'nowhere.glb' }\n").unwrap();
     std::fs::write(d.join("not-toml.toml"), "this is = = not toml").unwrap();
+    for (file, time) in [("late-neg.toml", "-0.001"), ("late-nan.toml", "nan")] {
+        std::fs::write(
+            d.join(file),
+            format!("[[charges]]\nposition = [0.0, 1.0, 3.0]\nmass = 1.0\n[[charges]]\nposition = [0.5, 1.0, 3.0]\nmass = 1.0\ndetonation_time = {time}\n{PANE}"),
+        )
+        .unwrap();
+    }
     let cases: &[(&[&str], &str)] = &[
         (&["--scene", "no-such-scene"], "unknown scene"),
         (&["--scene", "missing.toml"], "missing.toml"),
@@ -271,6 +278,8 @@ fn bad_input_exits_2_with_one_line_and_writes_nothing() {
         (&["--scene", "corrupt-mesh.toml"], "bad.glb"),
         (&["--scene", "missing-mesh.toml"], "nowhere.glb"),
         (&["--scene", "not-toml.toml"], "not-toml.toml"),
+        (&["--scene", "late-neg.toml"], "charges[1].detonation_time"),
+        (&["--scene", "late-nan.toml"], "charges[1].detonation_time"),
         (&["--fps", "0"], "--fps"),
         (&["--duration", "-1"], "--duration"),
         (&["--seed", "x"], "--seed"),
@@ -296,6 +305,64 @@ fn bad_input_exits_2_with_one_line_and_writes_nothing() {
         );
         assert!(!d.join("out").exists(), "{args:?} wrote output");
     }
+}
+
+/// Two charges: every panel is struck by each front, in the order the detonation times and
+/// the arrival times of the blast curves give, and the pane breaks from both sides.
+#[test]
+fn two_charges_strike_each_panel_in_order() {
+    let baked = run("two-charges");
+    let world = &baked.world;
+    let charges: Vec<_> = world.charges().map(|(c, at)| (*c, at)).collect();
+    assert_eq!(charges.len(), 2);
+    assert_eq!(charges[1].1, 0.004);
+    let (mut checked, mut second_first) = (0, 0);
+    for b in baked.bodies.iter().filter(|b| b.fragment) {
+        let pulses = baked.pulses(b).unwrap();
+        for p in pulses.panels.iter().filter(|p| p.charge == 0) {
+            let Some(q) = pulses
+                .panels
+                .iter()
+                .find(|q| q.charge == 1 && q.panel == p.panel)
+            else {
+                continue;
+            };
+            let arrival = |k: usize, d: f64| {
+                charges[k].1 + charges[k].0.parameters_at(d).unwrap().arrival_time
+            };
+            let (t0, t1) = (arrival(0, p.strike.distance), arrival(1, q.strike.distance));
+            // No front arrives before its charge goes off, and each within 0.1 ms of the curves'
+            // arrival time at the panel's distance (the front is tracked per step).
+            assert!(q.strike.time > charges[1].1);
+            assert!((p.strike.time - t0).abs() < 1e-4 && (q.strike.time - t1).abs() < 1e-4);
+            if (t0 - t1).abs() > 2e-4 {
+                assert_eq!(p.strike.time < q.strike.time, t0 < t1, "{}", b.name);
+            }
+            second_first += usize::from(q.strike.time < p.strike.time);
+            checked += 1;
+        }
+    }
+    assert!(checked > 300, "{checked} panels struck by both");
+    println!("two charges: {second_first} of {checked} panels struck first by the later charge");
+    // The pane broke from both charges: more fragments than from the first alone.
+    let pane = &baked.panes[0];
+    let mut one = LoadedScene::open("two-charges").unwrap();
+    one.scene.charges.truncate(1);
+    let single = simulate(
+        &one,
+        &Overrides {
+            duration: Some(0.01),
+            ..Overrides::default()
+        },
+        |_| {},
+    )
+    .unwrap();
+    assert!(
+        pane.fragments > single.panes[0].fragments,
+        "{} against {}",
+        pane.fragments,
+        single.panes[0].fragments
+    );
 }
 
 #[test]

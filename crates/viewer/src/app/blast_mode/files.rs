@@ -99,6 +99,7 @@ impl BlastMode {
                 mass: 1.0,
                 explosive: bake::scene::ExplosiveSpec::Name("tnt".into()),
                 burst: BurstSpec::FreeAir,
+                detonation_time: 0.0,
             }],
             objects: vec![object],
             simulation: SimulationSpec::default(),

@@ -240,7 +240,12 @@ impl PulsePlot {
             .map(|p| {
                 let s = &p.strike;
                 format!(
-                    "panel {}: {:.1} kPa at {:.2} ms for {:.2} ms, clearing {:.2} ms, {:.0}°, C_r {:.2}{}",
+                    "{}panel {}: {:.1} kPa at {:.2} ms for {:.2} ms, clearing {:.2} ms, {:.0}°, C_r {:.2}{}",
+                    if pulses.panels.iter().any(|q| q.charge > 0) {
+                        format!("charge {}, ", p.charge + 1)
+                    } else {
+                        String::new()
+                    },
                     p.panel,
                     s.pulse.peak() / 1e3,
                     s.time * 1e3,
@@ -255,9 +260,13 @@ impl PulsePlot {
         let summary = if pulses.panels.is_empty() {
             format!("{name}: not struck ({} panels)", pulses.panel_count)
         } else {
+            let mut struck: Vec<usize> = pulses.panels.iter().map(|p| p.panel).collect();
+            struck.sort_unstable();
+            struck.dedup();
             format!(
-                "{name}: {} of {} panels struck; impulse {:.4} N·s",
+                "{name}: {} strikes on {} of {} panels; impulse {:.4} N·s",
                 pulses.panels.len(),
+                struck.len(),
                 pulses.panel_count,
                 pulses.impulse.length(),
             )
