@@ -699,6 +699,20 @@ pub struct BakeReport {
     pub baked: Baked,
 }
 
+/// An object name as part of a file name: letters, digits, `-`, `_` and `.` kept, anything else
+/// `_`.
+fn file_safe(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
 /// Simulates `scene` and writes `<name>.glb` (and `<name>-pattern.png` when a pane fractured)
 /// into `out_dir`, creating it if needed. Every file is written atomically.
 ///
@@ -715,7 +729,8 @@ pub fn bake(
 }
 
 /// Writes a simulated bake into `out_dir` (created if needed): `<name>.glb`, `<name>-pattern.png`
-/// when a pane fractured, and the `extra` files (name, bytes), all or none: every file is
+/// for the first pane that fractured and `<name>-<pane>-pattern.png` for every other, and the
+/// `extra` files (name, bytes), all or none: every file is
 /// first written in full next to its destination, then renamed into place.
 ///
 /// # Errors
@@ -742,10 +757,21 @@ pub fn write(
     let name = &scene.scene.name;
     let mut outputs: Vec<(PathBuf, &[u8])> =
         vec![(out_dir.join(format!("{name}.glb")), &glb_bytes)];
-    if scene.scene.output.pattern_png
-        && let Some(png) = baked.panes.iter().find_map(|p| p.pattern_png.as_deref())
-    {
-        outputs.push((out_dir.join(format!("{name}-pattern.png")), png));
+    if scene.scene.output.pattern_png {
+        // The first fractured pane's pattern is `<name>-pattern.png`; every other one's is
+        // `<name>-<pane>-pattern.png`.
+        let drawn = baked
+            .panes
+            .iter()
+            .filter_map(|p| Some((p.name.as_str(), p.pattern_png.as_deref()?)));
+        for (k, (pane, png)) in drawn.enumerate() {
+            let file = if k == 0 {
+                format!("{name}-pattern.png")
+            } else {
+                format!("{name}-{}-pattern.png", file_safe(pane))
+            };
+            outputs.push((out_dir.join(file), png));
+        }
     }
     for (file, bytes) in &extra {
         outputs.push((out_dir.join(file), bytes));

@@ -346,7 +346,8 @@ impl Default for SimulationSpec {
 pub struct OutputSpec {
     /// Animation samples per second. Default 60.
     pub fps: f64,
-    /// Write `<name>-pattern.png` for the first fractured pane. Default true.
+    /// Write the crack patterns: `<name>-pattern.png` for the first fractured pane,
+    /// `<name>-<pane>-pattern.png` for every other. Default true.
     pub pattern_png: bool,
 }
 

@@ -366,6 +366,27 @@ fn two_charges_strike_each_panel_in_order() {
 }
 
 #[test]
+fn every_fractured_pane_gets_its_pattern_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let second = PANE
+        .replace("name = 'pane'", "name = 'side/pane'")
+        .replace("[0.0, 1.0, 0.0]", "[1.5, 1.0, 0.0]");
+    std::fs::write(
+        d.join("two-panes.toml"),
+        format!("name = 'two'\n[[charges]]\nposition = [0.7, 1.0, 1.5]\nmass = 2.0\n{PANE}{second}[simulation]\nduration = 0.02\n"),
+    )
+    .unwrap();
+    let (code, _, err) = bake_cli(d, &["--quiet", "--scene", "two-panes.toml", "--out", "o"]);
+    assert_eq!(code, 0, "{err}");
+    let first = std::fs::read(d.join("o/two-pattern.png")).unwrap();
+    // The second pane's name made file-safe.
+    let other = std::fs::read(d.join("o/two-side_pane-pattern.png")).unwrap();
+    assert!(first.starts_with(b"\x89PNG") && other.starts_with(b"\x89PNG"));
+    assert_ne!(first, other, "two panes, two patterns");
+}
+
+#[test]
 fn list_scenes_names_every_built_in_scene() {
     let dir = tempfile::tempdir().unwrap();
     let (code, out, _) = bake_cli(dir.path(), &["--list-scenes"]);
