@@ -197,7 +197,11 @@ fn a_dropped_animation_plays_back_and_scrubs() {
     // One brick of the built-in brick wall, with the bake's mesh and material.
     let wall = bake::scene::LoadedScene::open("brick-wall").unwrap();
     let mut doc: Document = bake::pipeline::rest_document(&wall).unwrap();
-    let brick = doc.nodes.iter().position(|n| n.name.starts_with("brick")).unwrap();
+    let brick = doc
+        .nodes
+        .iter()
+        .position(|n| n.name.starts_with("brick"))
+        .unwrap();
     doc.nodes = vec![Node {
         name: "brick".into(),
         translation: [0.0; 3],

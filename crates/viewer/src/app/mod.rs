@@ -110,8 +110,10 @@ impl ViewerApp {
             .unwrap_or_default();
         let mut app = Self::new(settings);
         if let Some(rs) = &cc.wgpu_render_state {
-            crate::render::egui_glue::install(rs, 1);
-            app.gpu = true;
+            match crate::render::egui_glue::install(rs, 1) {
+                Ok(()) => app.gpu = true,
+                Err(e) => app.errors.push(format!("the 3D view is off: {e}")),
+            }
         } else {
             app.errors
                 .push("no wgpu device: the 3D view is off (Fracture mode still works)".into());

@@ -56,6 +56,73 @@ impl OrbitCamera {
         }
     }
 
+    /// A camera looking from `view` that fits `points` (m) into a picture of `aspect` (width /
+    /// height), perspective included, each point grown by `pad` (m) and the whole by a 6 %
+    /// margin. Robust: the most outlying `trim` (a fraction, e.g. 0.05) of the points on each
+    /// side may fall outside, so a few far-flung fragments do not shrink the picture.
+    /// Each of `keep_ahead` (centre, radius, m) is kept in front of the eye, no taller than a
+    /// tenth of the picture, and wholly in it if its centre is (a charge marker between the
+    /// camera and the scene is not cut by the picture's edge).
+    ///
+    /// With no points this is [`OrbitCamera::framing`] of a unit box at the origin.
+    pub fn fitting(
+        points: &[Vec3],
+        pad: f32,
+        trim: f32,
+        keep_ahead: &[(Vec3, f32)],
+        view: View,
+        aspect: f32,
+    ) -> Self {
+        let mut cam = Self::framing((Vec3::splat(-0.5), Vec3::splat(0.5)), view);
+        if points.is_empty() {
+            return cam;
+        }
+        let back = cam.back();
+        let right = Vec3::Y.cross(back).normalize_or(Vec3::X);
+        let up = back.cross(right);
+        let trim = trim.clamp(0.0, 0.49);
+        let percentile = |mut v: Vec<f32>, q: f32| {
+            v.sort_by(f32::total_cmp);
+            v[((v.len() - 1) as f32 * q).round() as usize]
+        };
+        let along = |axis: Vec3| -> Vec<f32> { points.iter().map(|p| p.dot(axis)).collect() };
+        let (r, u, b) = (along(right), along(up), along(back));
+        // The picture's centre: the middle of the trimmed extent across and up.
+        let rc = (percentile(r.clone(), trim) + percentile(r.clone(), 1.0 - trim)) * 0.5;
+        let uc = (percentile(u.clone(), trim) + percentile(u.clone(), 1.0 - trim)) * 0.5;
+        let bc = percentile(b.clone(), 0.5);
+        // How far back along `back` the eye must be for each point to fall inside the frustum.
+        let tan_y = (cam.fov_y * 0.5).tan() / 1.06;
+        let tan_x = tan_y * aspect.max(1e-3);
+        let needed: Vec<f32> = (0..points.len())
+            .map(|i| {
+                let across = ((r[i] - rc).abs() + pad) / tan_x;
+                let high = ((u[i] - uc).abs() + pad) / tan_y;
+                b[i] + pad + across.max(high)
+            })
+            .collect();
+        let mut eye = percentile(needed, 1.0 - trim);
+        for &(c, radius) in keep_ahead {
+            let (cr, cu, cb) = (
+                (c.dot(right) - rc).abs(),
+                (c.dot(up) - uc).abs(),
+                c.dot(back),
+            );
+            // No taller than a tenth of the picture.
+            eye = eye.max(cb + radius * 10.0 / (cam.fov_y * 0.5).tan());
+            // Whole or not at all: a marker whose centre is in the picture is moved wholly in.
+            let depth = eye - cb;
+            if cr <= depth * tan_x && cu <= depth * tan_y {
+                eye = eye.max(cb + ((cr + radius) / tan_x).max((cu + radius) / tan_y));
+            }
+        }
+        // The orbit target at the points' median depth (so orbiting turns about the cloud).
+        let distance = (eye - bc).max(0.2);
+        cam.target = (right * rc + up * uc + back * bc).to_array();
+        cam.distance = distance;
+        cam
+    }
+
     /// The direction from the target to the eye (unit).
     pub fn back(&self) -> Vec3 {
         let (sy, cy) = self.yaw.sin_cos();
@@ -133,6 +200,39 @@ mod tests {
         assert!(front.eye().z > 1.0 && front.eye().x.abs() < 1e-4);
         let side = OrbitCamera::framing(b, View::Side);
         assert!(side.eye().x > 1.0 && side.eye().z.abs() < 1e-3);
+    }
+
+    #[test]
+    fn fitting_keeps_the_points_in_view_and_drops_outliers() {
+        let mut points: Vec<Vec3> = (0..100)
+            .map(|i| Vec3::new(0.0, 1.0 + (i % 10) as f32 * 0.1, -(i / 10) as f32 * 0.3))
+            .collect();
+        points.push(Vec3::new(0.0, 50.0, -200.0));
+        let aspect = 4.0 / 3.0;
+        let cam = OrbitCamera::fitting(&points, 0.05, 0.02, &[], View::Side, aspect);
+        let vp = cam.view_proj(aspect);
+        for p in &points[..100] {
+            let ndc = vp.project_point3(*p);
+            assert!(ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0, "{p} at {ndc}");
+        }
+        // Tight: the cloud (2.7 m deep) fills most of the width.
+        let (a, b) = (vp.project_point3(points[0]), vp.project_point3(points[99]));
+        assert!((a.x - b.x).abs() > 1.5, "{a} {b}");
+        // A charge in front is kept ahead of the eye.
+        let charge = (Vec3::new(0.0, 1.25, 3.0), 0.07);
+        let front = OrbitCamera::fitting(&points, 0.05, 0.02, &[charge], View::Front, aspect);
+        let depth = (front.eye() - charge.0).dot(front.back());
+        assert!(
+            depth >= 0.07 * 10.0 / (front.fov_y * 0.5).tan() - 1e-3,
+            "{depth}"
+        );
+        let ndc = front
+            .view_proj(aspect)
+            .project_point3(charge.0 + Vec3::Y * charge.1);
+        assert!(
+            ndc.y.abs() <= 1.0,
+            "the marker's top is in the picture: {ndc}"
+        );
     }
 
     #[test]

@@ -4,12 +4,18 @@
 //! has no depth buffer); during `paint` one triangle copies the resolved image into egui's pass
 //! at the callback's rectangle. GPU resources live in egui's callback resources
 //! ([`install`] puts them there once), never in the app's model or settings.
+//!
+//! With `VIEWER_LOG_VIEWPORT=1` in the environment, the viewer prints the 3D view's rectangle
+//! in physical pixels whenever it changes (`viewer: 3D view at x=… y=… w=… h=… px`), so a
+//! screenshot test can check the scene itself was drawn there and not only egui's panels.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use eframe::egui_wgpu::{self, wgpu};
 
-use super::{GpuScene, NodeGpu, OrbitCamera, RenderTarget, SceneModel, SceneRenderer};
+use super::{
+    GpuScene, NodeGpu, OrbitCamera, RenderError, RenderTarget, SceneModel, SceneRenderer, checked,
+};
 
 /// The blit pipeline into egui's framebuffer.
 #[derive(Debug)]
@@ -17,8 +23,6 @@ struct Blit {
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
     sampler: wgpu::Sampler,
-    /// Whether egui's framebuffer is sRGB (then the blit reads the sRGB view, else the raw one).
-    srgb_target: bool,
 }
 
 impl Blit {
@@ -67,7 +71,13 @@ impl Blit {
             },
             fragment: Some(wgpu::FragmentState {
                 module: &shader,
-                entry_point: Some("fs_main"),
+                // The scene texture samples as linear colour: an sRGB framebuffer encodes it
+                // on write, a linear one needs the shader to.
+                entry_point: Some(if target_format.is_srgb() {
+                    "fs_main"
+                } else {
+                    "fs_encode"
+                }),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
                     format: target_format,
@@ -88,27 +98,17 @@ impl Blit {
             layout,
             pipeline,
             sampler,
-            srgb_target: target_format.is_srgb(),
         }
     }
 
     fn bind(&self, device: &wgpu::Device, target: &RenderTarget) -> wgpu::BindGroup {
-        let format = if self.srgb_target {
-            super::COLOR_FORMAT
-        } else {
-            wgpu::TextureFormat::Rgba8Unorm
-        };
-        let view = target.texture().create_view(&wgpu::TextureViewDescriptor {
-            format: Some(format),
-            ..Default::default()
-        });
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("blit bind group"),
             layout: &self.layout,
             entries: &[
                 wgpu::BindGroupEntry {
                     binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&view),
+                    resource: wgpu::BindingResource::TextureView(target.view()),
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
@@ -126,6 +126,12 @@ pub struct ViewportResources {
     blit: Blit,
     target: Option<(RenderTarget, wgpu::BindGroup)>,
     scene: Option<(u64, GpuScene)>,
+    /// The first error drawing a model (its id): the view stops drawing that model, says why
+    /// once on stderr, and tries again when a new model comes.
+    failed: Option<(u64, RenderError)>,
+    /// Whether to print the view's rectangle when it changes (`VIEWER_LOG_VIEWPORT`), and the
+    /// last one printed (`paint` has shared access only).
+    log_viewport: Option<Mutex<Option<[u32; 4]>>>,
 }
 
 impl ViewportResources {
@@ -137,19 +143,56 @@ impl ViewportResources {
 
 /// Builds the renderer for `render_state` and stores it in egui's callback resources.
 /// `samples` is egui's own multisampling (eframe's `NativeOptions::multisampling`, at least 1).
-pub fn install(render_state: &egui_wgpu::RenderState, samples: u32) {
+///
+/// # Errors
+/// [`RenderError::Unsupported`] when the adapter cannot build the pipelines or draw a first
+/// frame (wgpu's reason, on one line): the app shows it in the window and keeps the 2D parts.
+pub fn install(render_state: &egui_wgpu::RenderState, samples: u32) -> Result<(), RenderError> {
     let device = &render_state.device;
+    let renderer = SceneRenderer::new(device, super::samples_for(&render_state.adapter))?;
+    let blit = checked(device, "building the blit pipeline", || {
+        Blit::new(device, render_state.target_format, samples)
+    })?;
+    probe(render_state, &renderer)?;
     let resources = ViewportResources {
-        renderer: SceneRenderer::new(device, super::samples_for(&render_state.adapter.get_info())),
-        blit: Blit::new(device, render_state.target_format, samples),
+        renderer,
+        blit,
         target: None,
         scene: None,
+        failed: None,
+        log_viewport: std::env::var_os("VIEWER_LOG_VIEWPORT").map(|_| Mutex::new(None)),
     };
     render_state
         .renderer
         .write()
         .callback_resources
         .insert(resources);
+    Ok(())
+}
+
+/// Draws one small frame of an empty scene, so that an adapter that builds the pipelines but
+/// cannot draw with them is found at start-up, not in the first frame.
+fn probe(
+    render_state: &egui_wgpu::RenderState,
+    renderer: &SceneRenderer,
+) -> Result<(), RenderError> {
+    let (device, queue) = (&render_state.device, &render_state.queue);
+    let scene = renderer.upload(device, queue, &SceneModel::default())?;
+    checked(device, "drawing a first frame", || {
+        let target = RenderTarget::new(device, [8, 8], renderer.samples());
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("viewer probe frame"),
+        });
+        renderer.render(
+            queue,
+            &mut encoder,
+            &target,
+            &scene,
+            &[NodeGpu::new(glam::Vec3::ZERO, glam::Quat::IDENTITY)],
+            &OrbitCamera::default(),
+        );
+        queue.submit([encoder.finish()]);
+    })
 }
 
 /// One frame of the 3D view: what to draw and from where.
@@ -173,40 +216,103 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         _screen: &egui_wgpu::ScreenDescriptor,
-        encoder: &mut wgpu::CommandEncoder,
+        _egui_encoder: &mut wgpu::CommandEncoder,
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(r) = resources.get_mut::<ViewportResources>() else {
             return Vec::new();
         };
-        if r.scene.as_ref().is_none_or(|(id, _)| *id != self.model_id) {
-            r.scene = Some((self.model_id, r.renderer.upload(device, &self.model)));
+        if r.failed
+            .as_ref()
+            .is_some_and(|(id, _)| *id == self.model_id)
+        {
+            return Vec::new();
         }
-        let size = [self.size_px[0].max(1), self.size_px[1].max(1)];
-        if r.target.as_ref().is_none_or(|(t, _)| t.size() != size) {
-            let target = RenderTarget::new(device, size, r.renderer.samples());
-            let bind = r.blit.bind(device, &target);
-            r.target = Some((target, bind));
+        r.failed = None;
+        match self.prepare_frame(device, queue, r) {
+            Ok(commands) => commands,
+            Err(e) => {
+                eprintln!("viewer: the 3D view stopped: {e}");
+                r.failed = Some((self.model_id, e));
+                r.target = None;
+                r.scene = None;
+                Vec::new()
+            }
         }
-        if let (Some((_, scene)), Some((target, _))) = (&r.scene, &r.target) {
-            r.renderer
-                .render(queue, encoder, target, scene, &self.nodes, &self.camera);
-        }
-        Vec::new()
     }
 
     fn paint(
         &self,
-        _info: eframe::egui::PaintCallbackInfo,
+        info: eframe::egui::PaintCallbackInfo,
         pass: &mut wgpu::RenderPass<'static>,
         resources: &egui_wgpu::CallbackResources,
     ) {
         let Some(r) = resources.get::<ViewportResources>() else {
             return;
         };
+        if let Some(last) = &r.log_viewport {
+            let v = info.viewport_in_pixels();
+            let rect = [v.left_px, v.top_px, v.width_px, v.height_px].map(|p| p.max(0) as u32);
+            let mut last = last
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            if *last != Some(rect) {
+                *last = Some(rect);
+                eprintln!(
+                    "viewer: 3D view at x={} y={} w={} h={} px",
+                    rect[0], rect[1], rect[2], rect[3]
+                );
+            }
+        }
         let Some((_, bind)) = &r.target else { return };
         pass.set_pipeline(&r.blit.pipeline);
         pass.set_bind_group(0, bind, &[]);
         pass.draw(0..3, 0..1);
+    }
+}
+
+impl SceneCallback {
+    /// Uploads the model if it is new, sizes the target, and records the scene pass in a
+    /// command buffer of its own (egui submits it before its own pass), so that an error in
+    /// it is caught here when the encoder finishes, not by wgpu's panicking default handler.
+    fn prepare_frame(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        r: &mut ViewportResources,
+    ) -> Result<Vec<wgpu::CommandBuffer>, RenderError> {
+        if r.scene.as_ref().is_none_or(|(id, _)| *id != self.model_id) {
+            r.scene = None;
+            r.scene = Some((
+                self.model_id,
+                r.renderer.upload(device, queue, &self.model)?,
+            ));
+        }
+        let size = [self.size_px[0].max(1), self.size_px[1].max(1)];
+        if r.target.as_ref().is_none_or(|(t, _)| t.size() != size) {
+            let (renderer, blit) = (&r.renderer, &r.blit);
+            r.target = Some(checked(device, "sizing the 3D view", || {
+                let target = RenderTarget::new(device, size, renderer.samples());
+                let bind = blit.bind(device, &target);
+                (target, bind)
+            })?);
+        }
+        let (Some((_, scene)), Some((target, _))) = (&r.scene, &r.target) else {
+            return Ok(Vec::new());
+        };
+        checked(device, "drawing the 3D view", || {
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("viewer 3D view"),
+            });
+            r.renderer.render(
+                queue,
+                &mut encoder,
+                target,
+                scene,
+                &self.nodes,
+                &self.camera,
+            );
+            vec![encoder.finish()]
+        })
     }
 }

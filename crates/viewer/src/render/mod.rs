@@ -1,14 +1,31 @@
 //! The viewer's wgpu renderer: lit, instanced fragments and Fresnel glass.
 //!
-//! One [`SceneRenderer`] is built from the device (pipelines, layouts, sampler); a
-//! [`GpuScene`] holds one uploaded [`SceneModel`]; a [`RenderTarget`] is a multisampled colour
-//! and depth target of one size. [`SceneRenderer::render`] draws a posed scene into a target in
-//! two passes' worth of pipelines: opaque first (depth written), then glass blended on top with
-//! premultiplied alpha (depth tested, not written).
+//! One [`SceneRenderer`] is built from the device (pipelines, layouts); a [`GpuScene`] holds one
+//! uploaded [`SceneModel`]; a [`RenderTarget`] is a multisampled colour and depth target of one
+//! size. [`SceneRenderer::render`] draws a posed scene into a target with three pipelines:
+//! opaque first (depth written), then glass blended on top with premultiplied alpha (depth
+//! tested, not written), then the glass outlines (each shard's rim as lines, so shards read
+//! against sky and ground alike).
 //!
 //! The same code renders inside the egui window ([`egui_glue`]: the scene is drawn into its own
 //! target during `prepare`, then copied into egui's pass) and off-screen ([`offscreen`]: contact
-//! sheets for `bake --frames`, image tests).
+//! sheets for `bake-gpu --frames`, image tests).
+//!
+//! # Downlevel: one path for Vulkan, Metal, DX12, GL, GLES and WebGL2
+//!
+//! The renderer uses only what [`wgpu::Limits::downlevel_webgl2_defaults`] and no
+//! [`wgpu::DownlevelFlags`] promise, so the same pipelines run on a GPU and on a GL-only laptop,
+//! VM or remote desktop (Mesa llvmpipe through `WGPU_BACKEND=gl` is tested in CI):
+//!
+//! - node poses and materials live in two `Rgba32Float` textures read with `textureLoad` in the
+//!   vertex stage (GL and WebGL2 have no storage buffers there): a node is three texels (a
+//!   [`NodeGpu`]), [`NODES_PER_ROW`] nodes a row; a material is two texels. One instanced draw
+//!   per pipeline still covers thousands of shards;
+//! - textures have no extra view formats (GL has none): the blit into egui's framebuffer encodes
+//!   sRGB in the shader when that framebuffer is not sRGB;
+//! - every wgpu call that could fail on a small adapter runs inside an error scope
+//!   ([`checked`]), so an adapter that cannot render gives a [`RenderError::Unsupported`] with
+//!   wgpu's reason instead of wgpu's default handler's panic.
 //!
 //! Shaders are `.wgsl` files next to this module, loaded with `include_wgsl!`.
 
@@ -20,33 +37,55 @@ use wgpu::util::DeviceExt;
 
 pub mod camera;
 pub mod egui_glue;
+pub mod label;
 pub mod model;
 pub mod offscreen;
 
 pub use camera::{OrbitCamera, View};
 pub use model::{Extras, NodeGpu, SceneModel};
 
-/// Colour format of the scene targets; the blit reads it through a linear view when egui's
-/// framebuffer is not sRGB, so colours come out the same either way.
+/// Colour format of the scene targets.
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 /// Depth format of the scene targets.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Multisampling of the scene targets on a real GPU.
 pub const SAMPLES: u32 = 4;
+/// Nodes per row of the node texture (three `Rgba32Float` texels each; `scene.wgsl` knows it).
+pub const NODES_PER_ROW: u32 = 512;
+/// Materials per row of the material texture (two texels each; `scene.wgsl` knows it).
+pub const MATERIALS_PER_ROW: u32 = 256;
+const NODE_TEXELS: u32 = 3;
+const MATERIAL_TEXELS: u32 = 2;
 
 /// The multisampling to use on `adapter`: [`SAMPLES`] on a GPU, 1 on a software rasteriser
-/// (lavapipe, llvmpipe, WARP), where 4× MSAA costs several times the frame time. The
-/// environment variable `VIEWER_MSAA` (1 or 4) overrides it.
-pub fn samples_for(adapter: &wgpu::AdapterInfo) -> u32 {
-    match std::env::var("VIEWER_MSAA")
+/// (lavapipe, llvmpipe, WARP), where 4× MSAA costs several times the frame time, and 1 where the
+/// adapter cannot multisample the colour and depth formats. The environment variable
+/// `VIEWER_MSAA` (1 or 4) overrides the choice when the adapter allows it.
+pub fn samples_for(adapter: &wgpu::Adapter) -> u32 {
+    let msaa_ok = [COLOR_FORMAT, DEPTH_FORMAT].iter().all(|&f| {
+        adapter
+            .get_texture_format_features(f)
+            .flags
+            .sample_count_supported(SAMPLES)
+    });
+    let wanted = match std::env::var("VIEWER_MSAA")
         .ok()
         .and_then(|s| s.parse::<u32>().ok())
     {
         Some(n @ (1 | 4)) => n,
-        _ if adapter.device_type == wgpu::DeviceType::Cpu => 1,
+        _ if adapter.get_info().device_type == wgpu::DeviceType::Cpu => 1,
         _ => SAMPLES,
-    }
+    };
+    if msaa_ok { wanted } else { 1 }
 }
+
+/// The device limits the renderer asks for: WebGL2's, with the adapter's texture sizes (so
+/// 4K windows and large contact-sheet tiles still fit). Everything the renderer does must fit
+/// these, which is what keeps one path working on GL and GLES adapters.
+pub fn required_limits(adapter: &wgpu::Adapter) -> wgpu::Limits {
+    wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits())
+}
+
 /// The background colour (linear).
 pub const CLEAR: wgpu::Color = wgpu::Color {
     r: 0.09,
@@ -58,10 +97,12 @@ pub const CLEAR: wgpu::Color = wgpu::Color {
 /// Why rendering could not happen.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum RenderError {
-    /// No GPU adapter (not even a software one such as Mesa lavapipe) is available.
+    /// No GPU adapter (not even a software one such as Mesa lavapipe or llvmpipe) is available.
     NoAdapter(String),
     /// The adapter refused to create a device.
     Device(String),
+    /// The adapter cannot do what the renderer needs (wgpu's reason, on one line).
+    Unsupported(String),
     /// Reading the image back from the GPU failed.
     Readback(String),
     /// A request the renderer cannot satisfy (empty scene, zero frames, size out of range).
@@ -73,9 +114,10 @@ impl fmt::Display for RenderError {
         match self {
             Self::NoAdapter(why) => write!(
                 f,
-                "no GPU adapter found ({why}); install a Vulkan driver, for example Mesa's software lavapipe (`apt-get install mesa-vulkan-drivers`), and retry"
+                "no GPU adapter found ({why}); install a Vulkan or OpenGL driver, for example Mesa's software ones (`apt-get install mesa-vulkan-drivers` for lavapipe, or `libegl-mesa0 libgl1-mesa-dri` for llvmpipe with WGPU_BACKEND=gl), and retry"
             ),
             Self::Device(why) => write!(f, "the GPU adapter could not create a device: {why}"),
+            Self::Unsupported(why) => write!(f, "the GPU adapter cannot render the scene: {why}"),
             Self::Readback(why) => write!(f, "reading the rendered image back failed: {why}"),
             Self::Invalid(why) => f.write_str(why),
         }
@@ -83,6 +125,45 @@ impl fmt::Display for RenderError {
 }
 
 impl std::error::Error for RenderError {}
+
+/// `text` on one line: wgpu's errors span several ("Validation Error", "Caused by:", ...).
+pub(crate) fn one_line(text: &str) -> String {
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && *l != "Caused by:")
+        .collect::<Vec<_>>()
+        .join(": ")
+}
+
+/// Runs `f` with wgpu's validation and internal errors captured by error scopes instead of
+/// reaching the device's uncaptured-error handler (whose default panics), and returns the first
+/// one as [`RenderError::Unsupported`], prefixed with `what`.
+///
+/// # Errors
+/// [`RenderError::Unsupported`] when `f` caused a wgpu error.
+pub fn checked<T>(
+    device: &wgpu::Device,
+    what: &str,
+    f: impl FnOnce() -> T,
+) -> Result<T, RenderError> {
+    let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
+    let memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let out = f();
+    // Native error scopes resolve at once; the futures only wait on the web.
+    let errors = [
+        pollster::block_on(validation.pop()),
+        pollster::block_on(memory.pop()),
+        pollster::block_on(internal.pop()),
+    ];
+    match errors.into_iter().flatten().next() {
+        Some(e) => Err(RenderError::Unsupported(format!(
+            "{what}: {}",
+            one_line(&e.to_string())
+        ))),
+        None => Ok(out),
+    }
+}
 
 /// Per-frame uniforms (std140: 96 bytes).
 #[repr(C)]
@@ -120,9 +201,12 @@ struct MaterialGpu {
 #[derive(Debug)]
 pub struct SceneRenderer {
     samples: u32,
+    /// The device's largest texture side, which bounds targets and the node texture.
+    max_texture_side: u32,
     layout: wgpu::BindGroupLayout,
     opaque: wgpu::RenderPipeline,
     glass: wgpu::RenderPipeline,
+    outline: wgpu::RenderPipeline,
 }
 
 /// One scene uploaded to the GPU.
@@ -132,12 +216,13 @@ pub struct GpuScene {
     indices: wgpu::Buffer,
     instances: wgpu::Buffer,
     globals: wgpu::Buffer,
-    nodes: wgpu::Buffer,
+    nodes: wgpu::Texture,
     node_capacity: usize,
-    materials: wgpu::Buffer,
+    materials: wgpu::Texture,
     bind_group: wgpu::BindGroup,
     opaque: Vec<model::DrawBatch>,
     glass: Vec<model::DrawBatch>,
+    outlines: Vec<model::DrawBatch>,
 }
 
 /// A multisampled colour + depth target and its resolved colour texture.
@@ -152,28 +237,30 @@ pub struct RenderTarget {
 }
 
 impl RenderTarget {
-    /// A target of `size` pixels (each side clamped to 1..=8192) with `samples` (1 or 4)
-    /// samples per pixel; it must match the renderer's ([`SceneRenderer::samples`]).
+    /// A target of `size` pixels (each side clamped to 1 and the device's largest texture
+    /// side) with `samples` (1 or 4) samples per pixel; it must match the renderer's
+    /// ([`SceneRenderer::samples`]).
     pub fn new(device: &wgpu::Device, size: [u32; 2], samples: u32) -> Self {
-        let size = [size[0].clamp(1, 8192), size[1].clamp(1, 8192)];
+        let max = device.limits().max_texture_dimension_2d.max(1);
+        let size = [size[0].clamp(1, max), size[1].clamp(1, max)];
         let extent = wgpu::Extent3d {
             width: size[0],
             height: size[1],
             depth_or_array_layers: 1,
         };
-        let texture =
-            |label, format, samples, usage, view_formats: &'static [wgpu::TextureFormat]| {
-                device.create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: extent,
-                    mip_level_count: 1,
-                    sample_count: samples,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage,
-                    view_formats,
-                })
-            };
+        // No extra view formats: GL has none (`DownlevelFlags::VIEW_FORMATS`).
+        let texture = |label, format, samples, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: extent,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
         let samples = samples.max(1);
         let msaa = (samples > 1).then(|| {
             texture(
@@ -181,7 +268,6 @@ impl RenderTarget {
                 COLOR_FORMAT,
                 samples,
                 wgpu::TextureUsages::RENDER_ATTACHMENT,
-                &[],
             )
             .create_view(&Default::default())
         });
@@ -190,7 +276,6 @@ impl RenderTarget {
             DEPTH_FORMAT,
             samples,
             wgpu::TextureUsages::RENDER_ATTACHMENT,
-            &[],
         );
         let resolved = texture(
             "scene colour",
@@ -199,7 +284,6 @@ impl RenderTarget {
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC,
-            &[wgpu::TextureFormat::Rgba8Unorm],
         );
         let resolved_view = resolved.create_view(&wgpu::TextureViewDescriptor::default());
         Self {
@@ -221,25 +305,123 @@ impl RenderTarget {
         &self.resolved
     }
 
+    /// The resolved colour texture's view (sampling it gives linear colours).
+    pub fn view(&self) -> &wgpu::TextureView {
+        &self.resolved_view
+    }
+
     /// Width / height.
     pub fn aspect(&self) -> f32 {
         self.size[0] as f32 / self.size[1] as f32
     }
 }
 
+/// A `Rgba32Float` data texture of `per_row` records of `texels` texels each, with room for
+/// `records` records, read with `textureLoad` only.
+fn data_texture(
+    device: &wgpu::Device,
+    label: &str,
+    records: usize,
+    per_row: u32,
+    texels: u32,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: per_row * texels,
+            height: (records.max(1) as u32).div_ceil(per_row),
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    })
+}
+
+/// Writes `records` (each `texels` × 16 bytes) into `texture` from its first record on: whole
+/// rows in one copy, the last partial row in another.
+fn write_records(
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    bytes: &[u8],
+    records: usize,
+    per_row: u32,
+    texels: u32,
+) {
+    let record_bytes = (texels * 16) as usize;
+    let row_bytes = record_bytes * per_row as usize;
+    let full_rows = records / per_row as usize;
+    let rest = records % per_row as usize;
+    let write = |y: usize, width_records: usize, rows: usize, data: &[u8]| {
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d {
+                    x: 0,
+                    y: y as u32,
+                    z: 0,
+                },
+                aspect: wgpu::TextureAspect::All,
+            },
+            data,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some((width_records * record_bytes) as u32),
+                rows_per_image: Some(rows as u32),
+            },
+            wgpu::Extent3d {
+                width: width_records as u32 * texels,
+                height: rows as u32,
+                depth_or_array_layers: 1,
+            },
+        );
+    };
+    if full_rows > 0 {
+        write(
+            0,
+            per_row as usize,
+            full_rows,
+            &bytes[..full_rows * row_bytes],
+        );
+    }
+    if rest > 0 {
+        let start = full_rows * row_bytes;
+        write(
+            full_rows,
+            rest,
+            1,
+            &bytes[start..start + rest * record_bytes],
+        );
+    }
+}
+
 impl SceneRenderer {
     /// Builds the pipelines for `device`, drawing with `samples` (1 or 4) samples per pixel
     /// (see [`samples_for`]).
-    pub fn new(device: &wgpu::Device, samples: u32) -> Self {
+    ///
+    /// # Errors
+    /// [`RenderError::Unsupported`] when the device cannot build them (wgpu's reason).
+    pub fn new(device: &wgpu::Device, samples: u32) -> Result<Self, RenderError> {
+        checked(device, "building the scene pipelines", || {
+            Self::build(device, samples)
+        })
+    }
+
+    fn build(device: &wgpu::Device, samples: u32) -> Self {
         let samples = samples.max(1);
         let shader = device.create_shader_module(wgpu::include_wgsl!("shaders/scene.wgsl"));
-        let storage = |binding| wgpu::BindGroupLayoutEntry {
+        // Read with textureLoad in the vertex stage: no sampler, no filtering.
+        let data = |binding| wgpu::BindGroupLayoutEntry {
             binding,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: true },
-                has_dynamic_offset: false,
-                min_binding_size: None,
+            visibility: wgpu::ShaderStages::VERTEX,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
             },
             count: None,
         };
@@ -256,8 +438,8 @@ impl SceneRenderer {
                     },
                     count: None,
                 },
-                storage(1),
-                storage(2),
+                data(1),
+                data(2),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -280,7 +462,7 @@ impl SceneRenderer {
                 attributes: &instance_attributes,
             }),
         ];
-        let pipeline = |label, entry, blend, depth_write| {
+        let pipeline = |label, entry, blend, depth_write, topology| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&pipeline_layout),
@@ -293,14 +475,15 @@ impl SceneRenderer {
                 // No culling: shard and imported meshes may wind either way; the shader flips
                 // back-facing normals.
                 primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    topology,
                     cull_mode: None,
                     ..Default::default()
                 },
+                // LessEqual: an outline lies exactly on its shard's edges.
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
                     depth_write_enabled: Some(depth_write),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
@@ -322,23 +505,70 @@ impl SceneRenderer {
                 cache: None,
             })
         };
-        let opaque = pipeline("scene opaque", "fs_opaque", None, true);
-        let glass = pipeline(
-            "scene glass",
-            "fs_glass",
-            Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+        let triangles = wgpu::PrimitiveTopology::TriangleList;
+        let opaque = pipeline("scene opaque", "fs_opaque", None, true, triangles);
+        let blend = Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING);
+        let glass = pipeline("scene glass", "fs_glass", blend, false, triangles);
+        let outline = pipeline(
+            "scene glass outline",
+            "fs_outline",
+            blend,
             false,
+            wgpu::PrimitiveTopology::LineList,
         );
         Self {
             samples,
+            max_texture_side: device.limits().max_texture_dimension_2d,
             layout,
             opaque,
             glass,
+            outline,
         }
     }
 
+    /// The most nodes a scene may have on this device (the node texture's rows are bounded by
+    /// the largest texture side: 2048 rows, a million nodes, on WebGL2).
+    pub fn max_nodes(&self) -> usize {
+        self.max_texture_side as usize * NODES_PER_ROW as usize
+    }
+
     /// Uploads `model`.
-    pub fn upload(&self, device: &wgpu::Device, model: &SceneModel) -> GpuScene {
+    ///
+    /// # Errors
+    /// [`RenderError::Invalid`] when the model has more nodes or materials than the device's
+    /// textures hold ([`SceneRenderer::max_nodes`]); [`RenderError::Unsupported`] when the
+    /// device refuses a buffer or texture.
+    pub fn upload(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        model: &SceneModel,
+    ) -> Result<GpuScene, RenderError> {
+        if model.nodes.len() > self.max_nodes() {
+            return Err(RenderError::Invalid(format!(
+                "the scene has {} nodes; this GPU adapter draws at most {}",
+                model.nodes.len(),
+                self.max_nodes()
+            )));
+        }
+        let max_materials = self.max_texture_side as usize * MATERIALS_PER_ROW as usize;
+        if model.materials.len() > max_materials {
+            return Err(RenderError::Invalid(format!(
+                "the scene has {} materials; this GPU adapter draws at most {max_materials}",
+                model.materials.len()
+            )));
+        }
+        checked(device, "uploading the scene", || {
+            self.upload_unchecked(device, queue, model)
+        })
+    }
+
+    fn upload_unchecked(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        model: &SceneModel,
+    ) -> GpuScene {
         let init = |label, contents: &[u8], usage| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -399,10 +629,20 @@ impl SceneRenderer {
             bytemuck::cast_slice(&instances),
             wgpu::BufferUsages::VERTEX,
         );
-        let materials = init(
+        let material_texture = data_texture(
+            device,
             "scene materials",
+            materials.len(),
+            MATERIALS_PER_ROW,
+            MATERIAL_TEXELS,
+        );
+        write_records(
+            queue,
+            &material_texture,
             bytemuck::cast_slice(&materials),
-            wgpu::BufferUsages::STORAGE,
+            materials.len(),
+            MATERIALS_PER_ROW,
+            MATERIAL_TEXELS,
         );
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("scene globals"),
@@ -411,12 +651,15 @@ impl SceneRenderer {
             mapped_at_creation: false,
         });
         let node_capacity = model.nodes.len().max(1);
-        let nodes = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("scene nodes"),
-            size: (node_capacity * std::mem::size_of::<NodeGpu>()) as u64,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let nodes = data_texture(
+            device,
+            "scene nodes",
+            node_capacity,
+            NODES_PER_ROW,
+            NODE_TEXELS,
+        );
+        let view = |t: &wgpu::Texture| t.create_view(&wgpu::TextureViewDescriptor::default());
+        let (node_view, material_view) = (view(&nodes), view(&material_texture));
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("scene bind group"),
             layout: &self.layout,
@@ -427,11 +670,11 @@ impl SceneRenderer {
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: nodes.as_entire_binding(),
+                    resource: wgpu::BindingResource::TextureView(&node_view),
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: materials.as_entire_binding(),
+                    resource: wgpu::BindingResource::TextureView(&material_view),
                 },
             ],
         });
@@ -442,10 +685,11 @@ impl SceneRenderer {
             globals,
             nodes,
             node_capacity,
-            materials,
+            materials: material_texture,
             bind_group,
             opaque: model.opaque.clone(),
             glass: model.glass.clone(),
+            outlines: model.outlines.clone(),
         }
     }
 
@@ -467,7 +711,14 @@ impl SceneRenderer {
         );
         let n = nodes.len().min(scene.node_capacity);
         if n > 0 {
-            queue.write_buffer(&scene.nodes, 0, bytemuck::cast_slice(&nodes[..n]));
+            write_records(
+                queue,
+                &scene.nodes,
+                bytemuck::cast_slice(&nodes[..n]),
+                n,
+                NODES_PER_ROW,
+                NODE_TEXELS,
+            );
         }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene pass"),
@@ -500,7 +751,13 @@ impl SceneRenderer {
         pass.set_vertex_buffer(0, scene.vertices.slice(..));
         pass.set_vertex_buffer(1, scene.instances.slice(..));
         pass.set_index_buffer(scene.indices.slice(..), wgpu::IndexFormat::Uint32);
-        for (pipeline, batches) in [(&self.opaque, &scene.opaque), (&self.glass, &scene.glass)] {
+        // Opaque first (depth written), then glass blended over it, then the glass outlines
+        // over both (depth tested against the opaque scene only: glass writes no depth).
+        for (pipeline, batches) in [
+            (&self.opaque, &scene.opaque),
+            (&self.glass, &scene.glass),
+            (&self.outline, &scene.outlines),
+        ] {
             pass.set_pipeline(pipeline);
             for b in batches {
                 pass.draw_indexed(b.indices.clone(), 0, b.instances.clone());
@@ -519,15 +776,16 @@ impl SceneRenderer {
 impl GpuScene {
     /// Number of draw calls per frame.
     pub fn draw_calls(&self) -> usize {
-        self.opaque.len() + self.glass.len()
+        self.opaque.len() + self.glass.len() + self.outlines.len()
     }
 
-    /// Bytes of vertex, index and material data on the GPU.
+    /// Bytes of vertex, index, node and material data on the GPU.
     pub fn bytes(&self) -> u64 {
+        let texture = |t: &wgpu::Texture| u64::from(t.width() * t.height()) * 16;
         self.vertices.size()
             + self.indices.size()
             + self.instances.size()
-            + self.materials.size()
-            + self.nodes.size()
+            + texture(&self.materials)
+            + texture(&self.nodes)
     }
 }

@@ -134,6 +134,9 @@ pub struct SceneModel {
     pub opaque: Vec<DrawBatch>,
     /// Draws of the blended glass pass.
     pub glass: Vec<DrawBatch>,
+    /// Line draws of the glass outlines (index pairs in `indices`): each glass primitive's
+    /// boundary edges, a shard's rim, so a shard seen head on or against the ground still shows.
+    pub outlines: Vec<DrawBatch>,
     /// The material table.
     pub materials: Vec<RenderMaterial>,
     /// The nodes, in GPU slot order (slot i is `nodes[i]`); document nodes first, in order.
@@ -146,6 +149,8 @@ pub struct SceneModel {
     pub tracks: Vec<(Vec<Vec3>, Vec<Quat>)>,
     /// Axis-aligned bounds of the rest pose, m.
     pub bounds: (Vec3, Vec3),
+    /// Height of the ground plane, m, if one is drawn ([`Extras::ground`]).
+    pub ground: Option<f32>,
 }
 
 /// Extra things drawn with a document: charges and the ground.
@@ -245,25 +250,39 @@ impl SceneModel {
             b.add_marker(center, radius);
         }
         let bounds = b.rest_bounds();
-        if extras.ground {
-            b.add_ground(bounds);
-        }
+        let ground = extras.ground.then(|| b.add_ground(bounds));
         let times = animation.map(|a| a.times.clone()).unwrap_or_default();
         let document_nodes = b.document_nodes;
-        let (opaque, glass) = (std::mem::take(&mut b.opaque), std::mem::take(&mut b.glass));
+        let (opaque, glass, outlines) = (
+            std::mem::take(&mut b.opaque),
+            std::mem::take(&mut b.glass),
+            std::mem::take(&mut b.outlines),
+        );
         Self {
             vertices: b.vertices,
             indices: b.indices,
             instances: b.instances,
             opaque,
             glass,
+            outlines,
             materials: b.materials,
             nodes: b.nodes,
             document_nodes,
             times,
             tracks,
             bounds,
+            ground,
         }
+    }
+
+    /// Triangles drawn per frame (the opaque and glass draws; outlines are lines), instances
+    /// counted.
+    pub fn triangles(&self) -> usize {
+        self.opaque
+            .iter()
+            .chain(&self.glass)
+            .map(|b| (b.indices.len() / 3) * b.instances.len())
+            .sum()
     }
 
     /// Length of the animation, s (0 for a still scene).
@@ -395,6 +414,22 @@ fn bounding_sphere(m: &glb::Mesh) -> (Vec3, f32) {
     (c, r)
 }
 
+/// Which list of draws a batch joins.
+#[derive(Clone, Copy)]
+enum Pass {
+    Opaque,
+    Glass,
+    Outline,
+}
+
+/// Index lists of one batch being built: triangles of each pass, lines of the outline.
+#[derive(Default)]
+struct PassLists {
+    opaque: Vec<u32>,
+    glass: Vec<u32>,
+    outline: Vec<u32>,
+}
+
 #[derive(Default)]
 struct MergedPass {
     members: Vec<(u32, usize)>,
@@ -407,6 +442,7 @@ struct Builder {
     instances: Vec<u32>,
     opaque: Vec<DrawBatch>,
     glass: Vec<DrawBatch>,
+    outlines: Vec<DrawBatch>,
     materials: Vec<RenderMaterial>,
     nodes: Vec<ModelNode>,
     document_nodes: usize,
@@ -419,25 +455,22 @@ impl Builder {
             .is_some_and(|m| m.shading == Shading::Glass)
     }
 
-    /// Appends the primitives of `mesh` with vertices tagged `local_node`; returns the
-    /// (opaque, glass) index lists, both indexing the merged vertex buffer.
-    fn append_mesh(
-        &mut self,
-        mesh: &glb::Mesh,
-        local_node: u32,
-        opaque: &mut Vec<u32>,
-        glass: &mut Vec<u32>,
-    ) {
+    /// Appends the primitives of `mesh` with vertices tagged `local_node` to the (opaque,
+    /// glass) triangle lists and the glass outline's line list, all indexing the merged vertex
+    /// buffer.
+    fn append_mesh(&mut self, mesh: &glb::Mesh, local_node: u32, lists: &mut PassLists) {
+        // A glass primitive's boundary edges (used by one of its triangles), found by position
+        // so that split vertices still join; an edge two primitives share (a shard's rim is
+        // the caps' and the sides' boundary) is drawn once. Ordered maps: deterministic output.
+        type Key = [u32; 3];
+        let mut rims: std::collections::BTreeSet<(Key, Key)> = Default::default();
         for p in &mesh.primitives {
             // Vertices are duplicated per primitive so each carries its material.
             let material = p.material.min(self.materials.len() - 1);
+            let glass = self.is_glass(material);
             let base = self.vertices.len() as u32;
             let mut remap = std::collections::HashMap::new();
-            let target = if self.is_glass(material) {
-                &mut *glass
-            } else {
-                &mut *opaque
-            };
+            let mut local = Vec::with_capacity(p.indices.len());
             for &k in &p.indices {
                 let Some(v) = mesh.vertices.get(k as usize) else {
                     continue;
@@ -452,46 +485,74 @@ impl Builder {
                     });
                     next
                 });
-                target.push(id);
+                local.push(id);
+            }
+            let target = if glass {
+                &mut lists.glass
+            } else {
+                &mut lists.opaque
+            };
+            target.extend_from_slice(&local);
+            if !glass {
+                continue;
+            }
+            let key = |id: u32| self.vertices[id as usize].position.map(f32::to_bits);
+            let mut edges: std::collections::BTreeMap<(Key, Key), (u32, [u32; 2])> =
+                Default::default();
+            for t in local.chunks_exact(3) {
+                for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                    let (ka, kb) = (key(a), key(b));
+                    let k = if ka <= kb { (ka, kb) } else { (kb, ka) };
+                    edges.entry(k).or_insert((0, [a, b])).0 += 1;
+                }
+            }
+            for (k, (uses, [a, b])) in edges {
+                if uses == 1 && rims.insert(k) {
+                    lists.outline.extend_from_slice(&[a, b]);
+                }
             }
         }
     }
 
-    fn push_batch(&mut self, glass: bool, indices: Vec<u32>, instances: &[u32]) {
+    fn push_batch(&mut self, pass: Pass, indices: &[u32], instances: &[u32]) {
         if indices.is_empty() || instances.is_empty() {
             return;
         }
         let start = self.indices.len() as u32;
-        self.indices.extend_from_slice(&indices);
+        self.indices.extend_from_slice(indices);
         let first = self.instances.len() as u32;
         self.instances.extend_from_slice(instances);
         let batch = DrawBatch {
             indices: start..self.indices.len() as u32,
             instances: first..self.instances.len() as u32,
         };
-        if glass {
-            self.glass.push(batch)
-        } else {
-            self.opaque.push(batch)
+        match pass {
+            Pass::Opaque => self.opaque.push(batch),
+            Pass::Glass => self.glass.push(batch),
+            Pass::Outline => self.outlines.push(batch),
         }
+    }
+
+    fn push_lists(&mut self, lists: &PassLists, instances: &[u32]) {
+        self.push_batch(Pass::Opaque, &lists.opaque, instances);
+        self.push_batch(Pass::Glass, &lists.glass, instances);
+        self.push_batch(Pass::Outline, &lists.outline, instances);
     }
 
     /// Single-use meshes: node slots must be contiguous for `node_base + local_node`, so the
     /// merged batch uses base 0 and each vertex carries its node's slot directly.
     fn add_merged(&mut self, meshes: &[glb::Mesh], members: &[(u32, usize)]) {
-        let (mut opaque, mut glass) = (Vec::new(), Vec::new());
+        let mut lists = PassLists::default();
         for &(node, m) in members {
-            self.append_mesh(&meshes[m], node, &mut opaque, &mut glass);
+            self.append_mesh(&meshes[m], node, &mut lists);
         }
-        self.push_batch(false, opaque, &[0]);
-        self.push_batch(true, glass, &[0]);
+        self.push_lists(&lists, &[0]);
     }
 
     fn add_shared(&mut self, mesh: &glb::Mesh, nodes: &[u32]) {
-        let (mut opaque, mut glass) = (Vec::new(), Vec::new());
-        self.append_mesh(mesh, 0, &mut opaque, &mut glass);
-        self.push_batch(false, opaque, nodes);
-        self.push_batch(true, glass, nodes);
+        let mut lists = PassLists::default();
+        self.append_mesh(mesh, 0, &mut lists);
+        self.push_lists(&lists, nodes);
     }
 
     fn add_material(&mut self, m: RenderMaterial) -> u32 {
@@ -546,7 +607,7 @@ impl Builder {
                 idx.extend_from_slice(&[a, a + 1, c, a + 1, c + 1, c]);
             }
         }
-        self.push_batch(false, idx, &[node]);
+        self.push_batch(Pass::Opaque, &idx, &[node]);
     }
 
     fn rest_bounds(&self) -> (Vec3, Vec3) {
@@ -565,7 +626,8 @@ impl Builder {
         }
     }
 
-    fn add_ground(&mut self, (lo, hi): (Vec3, Vec3)) {
+    /// Adds the ground plane under `lo..hi`; returns its height, m.
+    fn add_ground(&mut self, (lo, hi): (Vec3, Vec3)) -> f32 {
         let material = self.add_material(RenderMaterial {
             color: [0.20, 0.21, 0.22, 1.0],
             roughness: 0.9,
@@ -585,10 +647,11 @@ impl Builder {
             });
         }
         self.push_batch(
-            false,
-            vec![base, base + 2, base + 1, base, base + 3, base + 2],
+            Pass::Opaque,
+            &[base, base + 2, base + 1, base, base + 3, base + 2],
             &[node],
         );
+        y
     }
 }
 
@@ -674,6 +737,10 @@ mod tests {
             .collect();
         assert_eq!(glass_locals, [1].into());
         assert!(m.nodes[1].glass && !m.nodes[0].glass);
+        // The glass quad's outline: its four boundary edges, not the shared diagonal.
+        assert_eq!(m.outlines.len(), 1);
+        assert_eq!(m.outlines[0].indices.len(), 8);
+        assert_eq!(m.triangles(), 2 + 2 + 2 * 2);
     }
 
     #[test]
