@@ -19,6 +19,7 @@ use std::time::Instant;
 use bake::glb::{Animation, Document, Node, Track};
 use bake::scene::LoadedScene;
 use eframe::egui;
+use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
 use glam::{Quat, Vec3};
 use viewer::app::preview::scene_document;
@@ -269,6 +270,47 @@ fn the_app_draws_the_scene_through_the_paint_callback() {
         egui::vec2(200.0, 30.0),
     ));
     h.snapshot_options("app_blast_mode", &options());
+}
+
+/// Issue 16 §1: after Simulate, the plots show the pulses the loader integrated on the selected
+/// body (by default the first loaded shard): its net force and one panel's pressure, with the
+/// impulse it received.
+#[test]
+fn the_pulse_plots_show_the_simulated_pulses() {
+    let render_state = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        eframe::egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    viewer::render::egui_glue::install(&render_state, 1).expect("the renderer installs");
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state);
+    let settings = viewer::app::Settings {
+        mode: viewer::app::Mode::Blast,
+        ..Default::default()
+    };
+    let mut app = viewer::app::ViewerApp::new(settings);
+    app.gpu = true;
+    let mut h = Harness::builder()
+        .with_size([1100.0, 700.0])
+        .renderer(renderer)
+        .build_ui_state(|ui, app: &mut viewer::app::ViewerApp| app.ui(ui), app);
+    h.run_ok();
+    let scene = h
+        .state()
+        .blast
+        .tuned_scene()
+        .expect("the window scene is loaded");
+    let sim = viewer::app::blast_mode::simulate(&scene, |_| {}).unwrap();
+    h.state_mut().blast.show_simulation(sim);
+    h.state_mut().blast.playing = false;
+    h.run_ok();
+    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+    h.get_by_label_contains("strikes on");
+    h.get_by_label_contains("N·s");
+    h.mask(egui::Rect::from_min_size(
+        egui::pos2(900.0, 670.0),
+        egui::vec2(200.0, 30.0),
+    ));
+    h.snapshot_options("app_blast_pulses", &options());
 }
 
 /// Issue 16 §3: where the adapter refuses something, the renderer returns its reason as one

@@ -218,6 +218,12 @@ impl BlastMode {
         self.chosen_panel = None;
     }
 
+    /// Shows a finished simulation: its animation, playing, and its pulses in the plots.
+    pub fn show_simulation(&mut self, sim: Simulated) {
+        self.show(sim.doc, true);
+        self.pulses = Arc::new(sim.pulses);
+    }
+
     /// Starts the simulation of the tuned scene in the background.
     pub fn simulate(&mut self, ctx: &egui::Context) -> Result<String, String> {
         let scene = self.tuned_scene().ok_or("no scene loaded")?;
@@ -263,8 +269,7 @@ impl BlastMode {
             match result {
                 Ok(sim) => {
                     out.push(Ok(sim.summary.clone()));
-                    self.show(sim.doc, true);
-                    self.pulses = Arc::new(sim.pulses);
+                    self.show_simulation(sim);
                 }
                 Err(e) => out.push(Err(e)),
             }

@@ -106,17 +106,15 @@ impl BlastMode {
             });
             return;
         }
-        // The selected node, else the first shard that was loaded.
+        // The selected node, else the body that received the largest impulse.
         let node = self
             .selected
             .filter(|&i| i < model.document_nodes)
             .or_else(|| {
-                (0..model.document_nodes.min(self.pulses.len())).find(|&i| {
-                    model.nodes[i].glass
-                        && self.pulses[i]
-                            .as_ref()
-                            .is_some_and(|p| !p.panels.is_empty())
-                })
+                (0..model.document_nodes.min(self.pulses.len()))
+                    .filter_map(|i| Some((i, self.pulses[i].as_ref()?.impulse.length())))
+                    .max_by(|a, b| a.1.total_cmp(&b.1))
+                    .map(|(i, _)| i)
             });
         let Some(node) = node else {
             ui.label("click a body to see its pulses");
@@ -150,10 +148,12 @@ impl BlastMode {
             return;
         }
         let now = f64::from(self.time) * 1e3;
-        let animated = self.animated;
         let t0 = plot.force[0][0];
+        let t1 = plot.force.last().map_or(t0, |p| p[0]);
+        // The playback time, where it falls on the pulses (else the plot would stretch to it).
+        let animated = self.animated && (t0..=t1).contains(&now);
         Plot::new("body pulse")
-            .height(160.0)
+            .height(150.0)
             .x_axis_label("t (ms)")
             .y_axis_label("net force (kN)")
             .allow_scroll(false)
@@ -176,7 +176,7 @@ impl BlastMode {
                 }
             });
         Plot::new("panel pulse")
-            .height(140.0)
+            .height(150.0)
             .x_axis_label("t (ms)")
             .y_axis_label("p (kPa)")
             .allow_scroll(false)
@@ -193,6 +193,15 @@ impl BlastMode {
             self.chosen_panel = Some(chosen);
         }
     }
+}
+
+/// `x` to three significant digits (`0.000321`, `12.3`, `4560`).
+fn significant(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+    format!("{x:.digits$}")
 }
 
 /// What a cached [`PulsePlot`] was made for.
@@ -264,11 +273,11 @@ impl PulsePlot {
             struck.sort_unstable();
             struck.dedup();
             format!(
-                "{name}: {} strikes on {} of {} panels; impulse {:.4} N·s",
+                "{name}: {} strikes on {} of {} panels; impulse {} N·s",
                 pulses.panels.len(),
                 struck.len(),
                 pulses.panel_count,
-                pulses.impulse.length(),
+                significant(pulses.impulse.length()),
             )
         };
         Self {
@@ -326,6 +335,14 @@ mod tests {
             shards += 1;
         }
         assert!(shards > 50, "{shards} shards plotted");
+    }
+
+    #[test]
+    fn impulses_print_to_three_significant_digits() {
+        assert_eq!(significant(0.000_321_4), "0.000321");
+        assert_eq!(significant(12.34), "12.3");
+        assert_eq!(significant(4567.0), "4567");
+        assert_eq!(significant(0.0), "0");
     }
 
     #[test]

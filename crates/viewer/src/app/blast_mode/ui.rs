@@ -44,7 +44,9 @@ impl BlastMode {
             egui::Panel::right("blast plots")
                 .resizable(true)
                 .default_size(340.0)
-                .show(ui, |ui| self.plots(ui));
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| self.plots(ui));
+                });
         }
         egui::Panel::bottom("timeline").show(ui, |ui| self.timeline(ui, settings));
         egui::CentralPanel::default()
