@@ -464,7 +464,8 @@ impl eframe::App for ViewerApp {
 ///
 /// Environment: `VIEWER_MODE=fracture|blast` opens that mode; `VIEWER_EXIT_AFTER_S=N` closes
 /// the window after N seconds and prints frame-time statistics (CI's real-window check under
-/// Xvfb).
+/// Xvfb); `VIEWER_LOG_VIEWPORT=1` prints the 3D view's rectangle in pixels
+/// (`viewer: 3D view at x= y= w= h= px`), which CI crops from its screenshot.
 ///
 /// # Errors
 /// eframe's error when no window or GPU context can be created.
