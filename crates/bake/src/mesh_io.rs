@@ -25,24 +25,29 @@ pub struct TriMesh {
 /// [`BakeError::MeshFile`] naming the file: unreadable, not glTF, no triangles, non-finite
 /// positions.
 pub fn load_gltf(path: &Path, scale: f64) -> Result<TriMesh, BakeError> {
-    let imported = gltf::import(path);
-    triangles_of(imported, path, scale)
+    let bytes = std::fs::read(path).map_err(|e| BakeError::MeshFile {
+        path: path.to_path_buf(),
+        problem: format!("cannot read glTF: {e}"),
+    })?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    triangles_of(&bytes, Some(base), path, scale)
 }
 
 /// [`load_gltf`] for a `.glb` or `.gltf` file already in memory, such as one received over a
-/// network or embedded in a binary; `name` names it in errors. Buffers and images must be
-/// inside the file (the GLB binary chunk or `data:` URIs): there is no directory to resolve
-/// other URIs against.
+/// network or embedded in a binary; `name` names it in errors. Buffers must be inside the file
+/// (the GLB binary chunk or `data:` URIs): there is no directory to resolve other URIs against.
 ///
 /// # Errors
 /// As [`load_gltf`], naming `name`.
 pub fn load_gltf_slice(bytes: &[u8], name: &Path, scale: f64) -> Result<TriMesh, BakeError> {
-    triangles_of(gltf::import_slice(bytes), name, scale)
+    triangles_of(bytes, None, name, scale)
 }
 
-/// The welded triangles of an imported glTF file (see [`load_gltf`]).
+/// The welded triangles of the glTF file `bytes` (see [`load_gltf`]); `base` resolves relative
+/// buffer URIs, `path` names the file in errors. Images are not read: only the geometry is used.
 fn triangles_of(
-    imported: gltf::Result<(gltf::Document, Vec<gltf::buffer::Data>, Vec<gltf::image::Data>)>,
+    bytes: &[u8],
+    base: Option<&Path>,
     path: &Path,
     scale: f64,
 ) -> Result<TriMesh, BakeError> {
@@ -50,8 +55,49 @@ fn triangles_of(
         path: path.to_path_buf(),
         problem,
     };
-    let (doc, buffers, _) = imported
-        .map_err(|e| fail(format!("cannot read glTF: {}", first_line(&e.to_string()))))?;
+    let gltf_error =
+        |e: gltf::Error| fail(format!("cannot read glTF: {}", first_line(&e.to_string())));
+    // The `gltf` crate subtracts the 12-byte header from the GLB length field unchecked.
+    if let Some(length) = bytes.strip_prefix(b"glTF").and_then(|b| b.get(4..8)) {
+        let length = u32::from_le_bytes([length[0], length[1], length[2], length[3]]);
+        if length < 12 {
+            return Err(fail(format!(
+                "GLB header gives a file length of {length} bytes: expected at least 12"
+            )));
+        }
+    }
+    let gltf::Gltf { document, blob } =
+        gltf::Gltf::from_slice_without_validation(bytes).map_err(gltf_error)?;
+    // `gltf`'s validation looks up each primitive's POSITION accessor unchecked: check first.
+    let json = document.as_json();
+    let positions = gltf::json::validation::Checked::Valid(gltf::Semantic::Positions);
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for p in &mesh.primitives {
+            if let Some(a) = p.attributes.get(&positions)
+                && a.value() >= json.accessors.len()
+            {
+                return Err(fail(format!(
+                    "mesh {m}: POSITION accessor {} does not exist: expected one of the {} accessors",
+                    a.value(),
+                    json.accessors.len()
+                )));
+            }
+        }
+    }
+    let doc = gltf::Document::from_json(document.into_json()).map_err(gltf_error)?;
+    // `gltf` percent-decodes a relative buffer URI and unwraps the result as UTF-8.
+    for b in doc.buffers() {
+        if let gltf::buffer::Source::Uri(uri) = b.source()
+            && !uri.contains(':')
+            && urlencoding::decode(uri).is_err()
+        {
+            return Err(fail(format!(
+                "buffer {}: URI {uri:?} percent-decodes to invalid UTF-8: expected a file name",
+                b.index()
+            )));
+        }
+    }
+    let buffers = gltf::import_buffers(&doc, base, blob).map_err(gltf_error)?;
     let scene = doc
         .default_scene()
         .or_else(|| doc.scenes().next())
@@ -62,13 +108,36 @@ fn triangles_of(
         .nodes()
         .map(|n| (n, DMat4::from_scale(DVec3::splat(scale))))
         .collect();
+    // The node hierarchy must be a tree (glTF 2.0 §3.5.3); a node reached twice would loop
+    // forever (a cycle) or multiply the work (a node shared by several parents).
+    let mut visited = vec![false; doc.nodes().len()];
     while let Some((node, parent)) = stack.pop() {
+        if std::mem::replace(&mut visited[node.index()], true) {
+            return Err(fail(format!(
+                "node {} appears more than once in the scene's hierarchy: expected a tree",
+                node.index()
+            )));
+        }
         let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
         let world = parent * local;
         if let Some(mesh) = node.mesh() {
             for prim in mesh.primitives() {
                 if prim.mode() != gltf::mesh::Mode::Triangles {
                     continue;
+                }
+                let name = mesh.name().unwrap_or("unnamed");
+                if let Some(a) = prim.get(&gltf::Semantic::Positions) {
+                    let float3 = a.data_type() == gltf::accessor::DataType::F32
+                        && a.dimensions() == gltf::accessor::Dimensions::Vec3;
+                    check_accessor(&a, float3, "VEC3 of FLOAT", &buffers)
+                        .map_err(|p| fail(format!("mesh '{name}': POSITION accessor {p}")))?;
+                }
+                if let Some(a) = prim.indices() {
+                    use gltf::accessor::DataType::{U8, U16, U32};
+                    let integers = matches!(a.data_type(), U8 | U16 | U32)
+                        && a.dimensions() == gltf::accessor::Dimensions::Scalar;
+                    check_accessor(&a, integers, "SCALAR of unsigned integers", &buffers)
+                        .map_err(|p| fail(format!("mesh '{name}': index accessor {p}")))?;
                 }
                 let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
                 let Some(positions) = reader.read_positions() else {
@@ -80,8 +149,7 @@ fn triangles_of(
                         world.transform_point3(DVec3::new(p[0].into(), p[1].into(), p[2].into()));
                     if !q.is_finite() {
                         return Err(fail(format!(
-                            "mesh '{}' has a non-finite vertex position",
-                            mesh.name().unwrap_or("unnamed")
+                            "mesh '{name}' has a non-finite vertex position"
                         )));
                     }
                     let key = (q * 1e6).round().to_array().map(|x| x as i64);
@@ -119,6 +187,89 @@ fn triangles_of(
         return Err(fail("the glTF file has no triangles".into()));
     }
     Ok(out)
+}
+
+/// Most elements an accessor without a buffer view (a sparse one over zeros) may have: its
+/// size is not bounded by the file's.
+pub const MAX_VIEWLESS_COUNT: usize = 1 << 24;
+
+/// Checks what the `gltf` crate's readers take for granted but its validation does not check
+/// (they panic or overflow otherwise): the accessor's type (`type_ok`, described by
+/// `expected`), a count of at least 1, strides of at least one element, every byte range
+/// inside its buffer view and buffer, sparse parts included. Returns the problem after the
+/// accessor's index, for the caller to prefix.
+fn check_accessor(
+    a: &gltf::Accessor<'_>,
+    type_ok: bool,
+    expected: &str,
+    buffers: &[gltf::buffer::Data],
+) -> Result<(), String> {
+    let at = a.index();
+    if !type_ok {
+        return Err(format!(
+            "{at} is {:?} of {:?}: expected {expected}",
+            a.dimensions(),
+            a.data_type()
+        ));
+    }
+    // `count` elements of `size` bytes from `offset` in `view`, `stride` apart.
+    let fits = |what: &str, view: gltf::buffer::View<'_>, offset: usize, count: usize, size| {
+        if count == 0 {
+            return Err(format!("{at}: {what} count is 0: expected at least 1"));
+        }
+        let stride = view.stride().unwrap_or(size);
+        if stride < size {
+            return Err(format!(
+                "{at}: {what} byte stride {stride} is less than its element size: expected at least {size}"
+            ));
+        }
+        let data = buffers.get(view.buffer().index()).map_or(0, |d| d.len());
+        if view
+            .offset()
+            .checked_add(view.length())
+            .is_none_or(|end| end > data)
+        {
+            return Err(format!(
+                "{at}: buffer view {} (bytes {} + {}) is outside its buffer of {data} bytes",
+                view.index(),
+                view.offset(),
+                view.length()
+            ));
+        }
+        let end = stride
+            .checked_mul(count - 1)
+            .and_then(|x| x.checked_add(offset))
+            .and_then(|x| x.checked_add(size));
+        if end.is_none_or(|end| end > view.length()) {
+            return Err(format!(
+                "{at}: {what} {count} elements from byte {offset} do not fit in buffer view {} of {} bytes",
+                view.index(),
+                view.length()
+            ));
+        }
+        Ok(())
+    };
+    match a.view() {
+        Some(view) => fits("element", view, a.offset(), a.count(), a.size())?,
+        None if a.count() > MAX_VIEWLESS_COUNT => {
+            return Err(format!(
+                "{at} has {} elements and no buffer view: expected at most {MAX_VIEWLESS_COUNT}",
+                a.count()
+            ));
+        }
+        None if a.count() == 0 => {
+            return Err(format!("{at}: element count is 0: expected at least 1"));
+        }
+        None => {}
+    }
+    if let Some(sparse) = a.sparse() {
+        let (indices, values) = (sparse.indices(), sparse.values());
+        let n = sparse.count();
+        let size = indices.index_type().size();
+        fits("sparse index", indices.view(), indices.offset(), n, size)?;
+        fits("sparse value", values.view(), values.offset(), n, a.size())?;
+    }
+    Ok(())
 }
 
 fn first_line(s: &str) -> &str {

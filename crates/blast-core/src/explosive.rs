@@ -279,7 +279,7 @@ impl fmt::Display for UnknownExplosive {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "unknown explosive '{}' (known: {}, or a TNT-equivalence factor > 0)",
+            "unknown explosive {:?} (known: {}, or a TNT-equivalence factor > 0)",
             self.name,
             Explosive::known_keys()
         )
@@ -412,6 +412,10 @@ mod tests {
             assert_eq!(err.name, bad);
             let msg = alloc::format!("{err}");
             assert!(msg.contains("comp-a3") && msg.contains("anfo"), "{msg}");
+            assert!(msg.contains(&alloc::format!("{bad:?}")), "{msg}");
         }
+        // A name with a line break stays one line in the message (quoted, escaped).
+        let err = "c4\nsecond line".parse::<Explosive>().unwrap_err();
+        assert!(!alloc::format!("{err}").contains('\n'));
     }
 }

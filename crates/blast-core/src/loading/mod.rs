@@ -146,7 +146,7 @@ use active::Active;
 pub(crate) use front::FRONT_START_Z;
 use front::{Queued, Struck};
 use occlusion::Occluder;
-pub use params::{FrontModel, LoadingModel, LoadingParams, PulseShape};
+pub use params::{FrontModel, LoadingModel, LoadingParams, MIN_FRONT_STEP, PulseShape};
 pub use strike::{PanelStrike, panel_pulse};
 
 /// What the loader needs to know about a body: its panels (body-local), its centre of mass
@@ -584,9 +584,10 @@ impl BlastLoader {
     /// each live body that is still loading (or, with occlusion on, that can shadow others), in
     /// slot order, and only with live handles.
     ///
-    /// `out` is cleared and receives, in slot order, one `(handle, load)` for each body that had
-    /// a panel loading during the step: the impulse and angular impulse of the step, world
-    /// axes, about the body's centre of mass. A body not listed received nothing.
+    /// `out` is cleared (also when the step fails) and receives, in slot order, one
+    /// `(handle, load)` for each body that had a panel loading during the step: the impulse and
+    /// angular impulse of the step, world axes, about the body's centre of mass. A body not
+    /// listed received nothing.
     ///
     /// # Errors
     /// [`BlastError::InvalidParameter`] for a `dt` that is not finite and > 0;
@@ -601,6 +602,8 @@ impl BlastLoader {
         mut poses: impl FnMut(BodyHandle) -> Pose,
         out: &mut Vec<(BodyHandle, BodyLoad)>,
     ) -> Result<(), BlastError> {
+        // Cleared first, so that no error leaves the previous step's loads in it.
+        out.clear();
         let dt = positive("dt_s", dt)?;
         let mut scratch = core::mem::take(&mut self.pose_scratch);
         let result = self.gather_poses(&mut poses, &mut scratch).and_then(|()| {
@@ -612,7 +615,6 @@ impl BlastLoader {
             self.time = t1;
             struck
         });
-        out.clear();
         for (i, slot) in self.slots.iter_mut().enumerate() {
             let Some(b) = slot.body.as_mut().filter(|b| b.loaded) else {
                 continue;

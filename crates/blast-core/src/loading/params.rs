@@ -38,6 +38,13 @@ pub enum FrontModel {
     ArrivalTime,
 }
 
+/// The smallest [`LoadingParams::max_front_step`]: sub-steps of 0.1 % of the radius, ten times
+/// finer than the default and far finer than the curves' 1–6 % accuracy. The front takes about
+/// `ln(r_1 / r_0) / max_front_step` sub-steps to go from `r_0` to `r_1` (about 700 000 for the
+/// longest finite step at this minimum), so a smaller value (down to the 2.2e-308 that `> 0`
+/// used to accept) made a step run for hours or forever.
+pub const MIN_FRONT_STEP: f64 = 1e-3;
+
 /// Parameters of the loading model. Plain data; [`LoadingParams::DEFAULT`] documents each
 /// default.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,8 +65,9 @@ pub struct LoadingParams {
     pub shadow_factor: f64,
     /// Strike-time rule. Default [`FrontModel::PredictorCorrector`].
     pub front: FrontModel,
-    /// Largest front sub-step as a fraction of the radius (`U h ≤ max_front_step · r`), > 0;
-    /// `f64::INFINITY` gives the paper's scheme exactly (one predictor–corrector step per `dt`).
+    /// Largest front sub-step as a fraction of the radius (`U h ≤ max_front_step · r`), at
+    /// least [`MIN_FRONT_STEP`]; `f64::INFINITY` gives the paper's scheme exactly (one
+    /// predictor–corrector step per `dt`).
     /// Default 0.01.
     pub max_front_step: f64,
 }
@@ -90,11 +98,11 @@ impl LoadingParams {
                 "a number in [0, 1]",
             ));
         }
-        if self.max_front_step.is_nan() || self.max_front_step <= 0.0 {
+        if self.max_front_step.is_nan() || self.max_front_step < MIN_FRONT_STEP {
             return Err(BlastError::invalid(
                 "max_front_step",
                 self.max_front_step,
-                "a number > 0 (infinity: one step per dt, as the paper)",
+                "a number >= 1e-3 (infinity: one step per dt, as the paper)",
             ));
         }
         Ok(())

@@ -271,8 +271,8 @@ impl Pane {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use alloc::string::ToString;
     use crate::coupling::Material;
+    use alloc::string::ToString;
 
     #[test]
     fn head_on_charge_loads_the_centre_at_normal_reflection() {

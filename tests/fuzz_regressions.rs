@@ -1,0 +1,228 @@
+//! Every input the fuzz targets in `fuzz/` crashed or hung on, replayed exactly: each must
+//! now be refused with a typed error that names the problem (the project's rule: bad input
+//! never panics). The file names say what broke; `fuzz/README.md` says how they were found.
+//!
+//! The glTF inputs are the bytes the `gltf` fuzz target handed to
+//! `bake::mesh_io::load_gltf_slice` (in `tests/fuzz_inputs/`). Without the checks in
+//! `mesh_io`, the `gltf` crate panics on them: integer overflow (in debug builds, such as
+//! these tests) or an out-of-range index (in every build).
+
+use std::path::Path;
+use std::time::Instant;
+
+use bake::BakeError;
+use bake::mesh_io::load_gltf_slice;
+use blast_core::BlastError;
+use blast_core::body::Pose;
+use blast_core::curves::{Burst, Charge};
+use blast_core::glam::{DQuat, DVec3};
+use blast_core::loading::{
+    BlastLoader, BodyShape, LoadingModel, LoadingParams, MIN_FRONT_STEP, PulseShape,
+};
+use blast_core::mesh::{MassProperties, Mesh};
+use blast_core::panel::PanelGranularity;
+
+/// The one-line message of a refused mesh file, which must name the file.
+fn mesh_error(bytes: &[u8]) -> String {
+    match load_gltf_slice(bytes, Path::new("fuzz.glb"), 1.0) {
+        Err(e @ BakeError::MeshFile { .. }) => {
+            let message = e.to_string();
+            assert!(message.starts_with("fuzz.glb: "), "{message}");
+            assert!(!message.contains('\n'), "{message}");
+            message
+        }
+        other => panic!("expected a mesh-file error, got {other:?}"),
+    }
+}
+
+/// An accessor with `"count": 0`: `gltf` computed `count - 1` and overflowed.
+#[test]
+fn gltf_accessor_with_count_zero_is_refused() {
+    let bytes = include_bytes!("fuzz_inputs/gltf-accessor-count-zero.gltf");
+    let e = mesh_error(bytes);
+    assert!(
+        e.contains("POSITION accessor 0") && e.contains("count is 0"),
+        "{e}"
+    );
+}
+
+/// A GLB whose header gives a total length of 0: `gltf` subtracted the 12-byte header from it
+/// and overflowed.
+#[test]
+fn glb_length_below_its_header_is_refused() {
+    let bytes = include_bytes!("fuzz_inputs/glb-length-below-header.glb");
+    let e = mesh_error(bytes);
+    assert!(e.contains("file length of 0 bytes"), "{e}");
+}
+
+/// A GLB whose `accessors` key is misspelt, so POSITION names an accessor that does not
+/// exist: `gltf`'s own validation indexed the accessor list with it and panicked.
+#[test]
+fn glb_position_naming_a_missing_accessor_is_refused() {
+    let bytes = include_bytes!("fuzz_inputs/glb-position-accessor-missing.glb");
+    let e = mesh_error(bytes);
+    assert!(e.contains("POSITION accessor 0 does not exist"), "{e}");
+}
+
+/// A relative buffer URI whose `%BA` percent-decodes to a byte that is not UTF-8: `gltf`
+/// unwrapped the decoding and panicked.
+#[test]
+fn gltf_buffer_uri_decoding_to_invalid_utf8_is_refused() {
+    let bytes = include_bytes!("fuzz_inputs/gltf-buffer-uri-invalid-utf8.gltf");
+    let e = mesh_error(bytes);
+    assert!(e.contains("buffer 0") && e.contains("invalid UTF-8"), "{e}");
+}
+
+/// The cube the fuzz seeds start from still loads, through the same checks, as a closed mesh.
+#[test]
+fn a_valid_glb_still_loads() {
+    let cube = Mesh::cuboid(DVec3::splat(0.2)).unwrap();
+    let mut bin = Vec::new();
+    for v in cube.vertices() {
+        for x in v.to_array() {
+            bin.extend_from_slice(&(x as f32).to_le_bytes());
+        }
+    }
+    let p = bin.len();
+    for &i in cube.triangles().iter().flatten() {
+        bin.extend_from_slice(&i.to_le_bytes());
+    }
+    let json = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1}}]}}],
+"buffers":[{{"byteLength":{}}}],
+"bufferViews":[{{"buffer":0,"byteLength":{p}}},{{"buffer":0,"byteOffset":{p},"byteLength":{}}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":8,"type":"VEC3","min":[-0.1,-0.1,-0.1],"max":[0.1,0.1,0.1]}},
+{{"bufferView":1,"componentType":5125,"count":36,"type":"SCALAR"}}]}}"#,
+        bin.len(),
+        bin.len() - p
+    );
+    let mut json = json.into_bytes();
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let total = (12 + 8 + json.len() + 8 + bin.len()) as u32;
+    let mut glb = b"glTF".to_vec();
+    for word in [2, total, json.len() as u32, 0x4E4F_534A] {
+        glb.extend_from_slice(&word.to_le_bytes());
+    }
+    glb.extend_from_slice(&json);
+    for word in [bin.len() as u32, 0x004E_4942] {
+        glb.extend_from_slice(&word.to_le_bytes());
+    }
+    glb.extend_from_slice(&bin);
+    let tri = load_gltf_slice(&glb, Path::new("cube.glb"), 2.0).unwrap();
+    let mesh = Mesh::new(tri.positions, tri.triangles).unwrap();
+    let m = MassProperties::from_mesh(&mesh, 1000.0).unwrap();
+    // A 0.4 m cube of 1000 kg/m³, to f32 precision.
+    assert!((m.mass - 64.0).abs() < 1e-4, "{}", m.mass);
+}
+
+/// The `loader` target's hang: `max_front_step` = the smallest positive `f64` (which `> 0`
+/// accepted) made the front's sub-steps underflow, so a 197 s step never ended. The exact
+/// input, up to the step that hung.
+#[test]
+fn loader_front_step_too_small_to_advance_is_refused() {
+    let charge = Charge {
+        position: DVec3::ZERO,
+        tnt_mass: 182.34,
+        burst: Burst::Surface,
+    };
+    let mut params = LoadingParams::DEFAULT;
+    params.model = LoadingModel::QuasiStatic;
+    params.pulse_shape = PulseShape::Friedlander {
+        negative_phase: false,
+    };
+    params.drag_coefficient = 720.062266;
+    params.shadow_factor = 0.0;
+    params.max_front_step = f64::MIN_POSITIVE;
+    match BlastLoader::new(charge, params) {
+        Err(BlastError::InvalidParameter {
+            parameter, value, ..
+        }) => {
+            assert_eq!(parameter, "max_front_step");
+            assert_eq!(value, f64::MIN_POSITIVE);
+        }
+        other => panic!("expected max_front_step to be refused, got {other:?}"),
+    }
+    let e = BlastLoader::new(charge, params).unwrap_err().to_string();
+    assert!(e.contains("max_front_step") && e.contains(">= 1e-3"), "{e}");
+}
+
+/// The smallest accepted `max_front_step` with a very long step (11 days) still finishes, and
+/// quickly: about `ln(t_1 / t_0) / MIN_FRONT_STEP` ≈ 21 000 sub-steps once the front has slowed
+/// to the speed of sound (the longest finite step takes about 700 000).
+#[test]
+fn loader_smallest_front_step_finishes_a_long_step() {
+    let charge = Charge::new(DVec3::ZERO, 182.34, Burst::Surface).unwrap();
+    let mut params = LoadingParams::DEFAULT;
+    params.max_front_step = MIN_FRONT_STEP;
+    let mut loader = BlastLoader::new(charge, params).unwrap();
+    let mesh = Mesh::cuboid(DVec3::splat(0.5)).unwrap();
+    let shape = BodyShape::from_mesh(&mesh, DVec3::ZERO, PanelGranularity::MERGE_COPLANAR).unwrap();
+    let pose = Pose::new(DVec3::new(0.0, 0.0, 10.0), DQuat::IDENTITY);
+    let body = loader.add_body(shape, &pose).unwrap();
+    let started = Instant::now();
+    let mut loads = Vec::new();
+    loader.step(1e6, |_| pose, &mut loads).unwrap();
+    let seconds = started.elapsed().as_secs_f64();
+    println!("a step of 1e6 s at max_front_step = {MIN_FRONT_STEP}: {seconds:.3} s");
+    assert!(seconds < 30.0, "{seconds} s");
+    assert_eq!(loads.len(), 1);
+    assert_eq!(loads[0].0, body);
+    assert!(loads[0].1.impulse.z > 0.0, "{:?}", loads[0].1);
+}
+
+/// The `loader` target's crash: after a step that loaded a body, the body was removed and a
+/// step with an invalid `dt` (−0.21 s) returned its error before clearing `out`, which still
+/// held the removed body's load (the docs promise that `out` is cleared). The exact input.
+#[test]
+fn loader_step_with_invalid_dt_clears_the_previous_loads() {
+    let charge = Charge {
+        position: DVec3::new(92e-6, 0.0, 1.0),
+        tnt_mass: 854.336492,
+        burst: Burst::FreeAir,
+    };
+    let mut params = LoadingParams::DEFAULT;
+    params.model = LoadingModel::QuasiStatic;
+    params.pulse_shape = PulseShape::TriangularPeriod;
+    params.clearing = false;
+    params.drag_coefficient = 0.0;
+    params.shadow_factor = 0.0;
+    params.max_front_step = f64::MAX;
+    let mut loader = BlastLoader::new(charge, params).unwrap();
+    let mesh = Mesh::cuboid(DVec3::splat(156.77)).unwrap();
+    let com = DVec3::new(156.77, f64::MAX, 120.31);
+    let mut shape =
+        BodyShape::from_mesh(&mesh, com, PanelGranularity::Subdivide { max_area: 156.77 }).unwrap();
+    shape.front_half_size = Some(0.0);
+    let pose = Pose::new(
+        DVec3::new(17.92, 27.95, 236.44),
+        DQuat::from_xyzw(f64::EPSILON, -53.66, -48.65, 156.77),
+    );
+    let body = loader.add_body(shape, &pose).unwrap();
+    let moved = Pose::new(
+        DVec3::new(156.77, 156.77, 158.05),
+        DQuat::from_xyzw(156.77, 0.61, 0.0, f64::EPSILON),
+    );
+    let mut loads = Vec::new();
+    loader.step(156.77, |_| moved, &mut loads).unwrap();
+    assert_eq!(
+        loads.first().map(|l| l.0),
+        Some(body),
+        "the body was loaded"
+    );
+    loader.remove_body(body).unwrap();
+    let e = loader.step(-0.21, |_| moved, &mut loads).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            BlastError::InvalidParameter {
+                parameter: "dt_s",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(loads.is_empty(), "stale loads: {loads:?}");
+}
