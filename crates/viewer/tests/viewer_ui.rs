@@ -366,3 +366,25 @@ fn export_writes_the_pattern_with_the_bake_writers() {
     let n = h.state().fracture.pattern.as_ref().unwrap().fragments.len();
     assert_eq!(v["fragments"].as_array().map(Vec::len), Some(n));
 }
+
+/// Issue 16 §3: when the adapter refuses something while drawing, the window says why in the 3D
+/// view (and the view comes back when a new model draws).
+#[test]
+fn a_render_failure_is_shown_in_the_3d_view() {
+    let mut h = harness(Settings {
+        mode: Mode::Blast,
+        ..Default::default()
+    });
+    // As if the callback had the device refuse a texture (no GPU here: the callback never runs,
+    // so nothing clears the reason behind the test's back).
+    h.state_mut().gpu = true;
+    viewer::render::egui_glue::report_failure(Some("Texture too large (test)".into()));
+    h.run_ok();
+    h.get_by_label("the 3D view stopped: Texture too large (test)");
+    viewer::render::egui_glue::report_failure(None);
+    h.run_ok();
+    assert!(
+        h.query_by_label_contains("the 3D view stopped").is_none(),
+        "cleared"
+    );
+}

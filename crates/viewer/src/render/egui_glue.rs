@@ -119,6 +119,26 @@ impl Blit {
     }
 }
 
+/// Why the 3D view stopped drawing its current model, for the window to show (the callback runs
+/// inside egui's renderer, out of the UI's reach).
+static FAILURE: Mutex<Option<String>> = Mutex::new(None);
+
+/// Sets (or clears, with `None`) the reason the 3D view shows.
+pub fn report_failure(reason: Option<String>) {
+    *FAILURE
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner) = reason;
+}
+
+/// Why the 3D view stopped drawing its current model, if it did: a wgpu call the adapter
+/// refused. It is cleared when a new model draws.
+pub fn failure() -> Option<String> {
+    FAILURE
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .clone()
+}
+
 /// What the callback keeps between frames, in egui's callback resources.
 #[derive(Debug)]
 pub struct ViewportResources {
@@ -228,11 +248,14 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
         {
             return Vec::new();
         }
-        r.failed = None;
+        if r.failed.take().is_some() {
+            report_failure(None);
+        }
         match self.prepare_frame(device, queue, r) {
             Ok(commands) => commands,
             Err(e) => {
                 eprintln!("viewer: the 3D view stopped: {e}");
+                report_failure(Some(e.to_string()));
                 r.failed = Some((self.model_id, e));
                 r.target = None;
                 r.scene = None;

@@ -292,6 +292,18 @@ impl BlastMode {
             };
             ui.painter()
                 .add(eframe::egui_wgpu::Callback::new_paint_callback(rect, cb));
+            if let Some(reason) = crate::render::egui_glue::failure() {
+                // The adapter refused something for this model: say so where the view is.
+                ui.painter().rect_filled(rect, 0.0, Color32::from_gray(30));
+                ui.put(
+                    rect.shrink(20.0),
+                    egui::Label::new(
+                        egui::RichText::new(format!("the 3D view stopped: {reason}"))
+                            .color(Color32::from_rgb(255, 190, 120)),
+                    )
+                    .wrap(),
+                );
+            }
         } else {
             ui.painter().rect_filled(rect, 0.0, Color32::from_gray(30));
             ui.painter().text(
