@@ -50,6 +50,17 @@ impl View {
     }
 }
 
+/// The charge markers of a scene's contact sheets: each charge's position (m) and a marker radius
+/// of 5 cm per kg^(1/3) of explosive.
+pub fn charge_markers(scene: &crate::scene::LoadedScene) -> Vec<([f32; 3], f32)> {
+    scene
+        .scene
+        .charges
+        .iter()
+        .map(|c| (c.position.map(|x| x as f32), (0.05 * c.mass.cbrt()) as f32))
+        .collect()
+}
+
 /// What a contact sheet shows: the document, the charges as markers, the frames and the view.
 #[derive(Clone, Copy, Debug)]
 pub struct SheetRequest<'a> {

@@ -38,6 +38,26 @@ fn material(name: &str) -> bake::glb::Material {
     bake::pipeline::material(name).unwrap()
 }
 
+/// The app in Blast mode, 1100 × 700, with the scene renderer installed on the test device.
+fn blast_app() -> Harness<'static, viewer::app::ViewerApp> {
+    let render_state = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        eframe::egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    viewer::render::egui_glue::install(&render_state, 1).expect("the renderer installs");
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state);
+    let settings = viewer::app::Settings {
+        mode: viewer::app::Mode::Blast,
+        ..Default::default()
+    };
+    let mut app = viewer::app::ViewerApp::new(settings);
+    app.gpu = true;
+    Harness::builder()
+        .with_size([1100.0, 700.0])
+        .renderer(renderer)
+        .build_ui_state(|ui, app: &mut viewer::app::ViewerApp| app.ui(ui), app)
+}
+
 /// Software rasterisers (and Vulkan against GL on the same one) differ in the last bit of a few
 /// edge pixels: a pixel fails when its colour differs by more than `threshold` (egui_kittest's
 /// perceptual distance), and at most 400 may fail (0.1 % of the app's 1100 × 700 snapshot).
@@ -246,22 +266,7 @@ fn the_contact_sheet_tiles_six_frames_of_the_animation() {
 /// The whole app in Blast mode, drawn by egui's wgpu renderer with the paint callback.
 #[test]
 fn the_app_draws_the_scene_through_the_paint_callback() {
-    let render_state = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        eframe::egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    viewer::render::egui_glue::install(&render_state, 1).expect("the renderer installs");
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state);
-    let settings = viewer::app::Settings {
-        mode: viewer::app::Mode::Blast,
-        ..Default::default()
-    };
-    let mut app = viewer::app::ViewerApp::new(settings);
-    app.gpu = true;
-    let mut h = Harness::builder()
-        .with_size([1100.0, 700.0])
-        .renderer(renderer)
-        .build_ui_state(|ui, app: &mut viewer::app::ViewerApp| app.ui(ui), app);
+    let mut h = blast_app();
     h.run_ok();
     assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
     // Mask the frame-time readout, which changes from run to run.
@@ -277,22 +282,7 @@ fn the_app_draws_the_scene_through_the_paint_callback() {
 /// impulse it received.
 #[test]
 fn the_pulse_plots_show_the_simulated_pulses() {
-    let render_state = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        eframe::egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    viewer::render::egui_glue::install(&render_state, 1).expect("the renderer installs");
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state);
-    let settings = viewer::app::Settings {
-        mode: viewer::app::Mode::Blast,
-        ..Default::default()
-    };
-    let mut app = viewer::app::ViewerApp::new(settings);
-    app.gpu = true;
-    let mut h = Harness::builder()
-        .with_size([1100.0, 700.0])
-        .renderer(renderer)
-        .build_ui_state(|ui, app: &mut viewer::app::ViewerApp| app.ui(ui), app);
+    let mut h = blast_app();
     h.run_ok();
     let scene = h
         .state()
@@ -490,12 +480,7 @@ fn the_window_side_sheet_shows_the_shards_move() {
     let scene = LoadedScene::open("window").unwrap();
     let baked = bake::simulate(&scene, &bake::Overrides::default(), |_| {}).unwrap();
     let doc = baked.to_document();
-    let charges: Vec<([f32; 3], f32)> = scene
-        .scene
-        .charges
-        .iter()
-        .map(|c| (c.position.map(|x| x as f32), (0.05 * c.mass.cbrt()) as f32))
-        .collect();
+    let charges = bake::sheet::charge_markers(&scene);
     // The bake's own tile size (`bake-gpu --frames 6 --view side`).
     let tile = [480u32, 360];
     let t0 = std::time::Instant::now();

@@ -128,12 +128,7 @@ impl BakeArgs {
         let baked = baked?;
         let mut extra = Vec::new();
         if let (Some(frames), Some(renderer)) = (self.frames, renderer) {
-            let charges: Vec<([f32; 3], f32)> = scene
-                .scene
-                .charges
-                .iter()
-                .map(|c| (c.position.map(|x| x as f32), (0.05 * c.mass.cbrt()) as f32))
-                .collect();
+            let charges = crate::sheet::charge_markers(&scene);
             let document = baked.to_document();
             let sheet = renderer
                 .render(&SheetRequest {
