@@ -123,6 +123,7 @@ mod geom;
 mod math;
 
 pub mod arrangement;
+pub mod convex;
 pub mod coupling;
 pub mod grid;
 pub mod growth;

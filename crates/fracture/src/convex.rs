@@ -1,0 +1,381 @@
+//! Convex pieces of a fragment, for physics engines: Hertel–Mehlhorn on its triangulation.
+//!
+//! Engines collide convex shapes. A fragment is in general not convex, and one triangular prism
+//! per triangle of its triangulation is exact but gives an engine many small pieces.
+//! [`convex_pieces`] merges the triangles back into convex polygons: it walks the
+//! triangulation's internal diagonals, longest first, and removes each one whose removal leaves
+//! both merged corners convex (Hertel and Mehlhorn, 1983). The pieces tile the fragment exactly
+//! (they are unions of its triangles), and there are at most four times as many as in the
+//! fewest convex pieces possible. Extrude each into a prism (a convex polyhedron) and the
+//! compound is the shard's exact shape.
+//!
+//! `max_vertices` caps a piece's corners: some engines' convex–plane contacts are fragile with
+//! many-sided prisms (rapier 0.36 lets hexagonal prisms sink through its half-space), so a cap of
+//! 5 keeps every piece a pentagonal prism or smaller.
+//!
+//! ```
+//! use fracture::convex::convex_pieces;
+//! use fracture::glam::DVec2;
+//!
+//! // An L: two convex pieces, whatever its triangulation.
+//! let l = [
+//!     DVec2::new(0.0, 0.0),
+//!     DVec2::new(2.0, 0.0),
+//!     DVec2::new(2.0, 1.0),
+//!     DVec2::new(1.0, 1.0),
+//!     DVec2::new(1.0, 2.0),
+//!     DVec2::new(0.0, 2.0),
+//! ];
+//! let triangles = [[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 5]];
+//! let pieces = convex_pieces(&l, &triangles, 8)?;
+//! assert_eq!(pieces.len(), 2);
+//! # Ok::<(), fracture::convex::ConvexError>(())
+//! ```
+
+use alloc::collections::BTreeMap;
+use alloc::vec::Vec;
+use core::fmt;
+
+use glam::DVec2;
+
+/// Why [`convex_pieces`] refused its input.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ConvexError {
+    /// Fewer than 3 vertices, or a vertex that is not finite.
+    Polygon {
+        /// What is wrong.
+        reason: &'static str,
+        /// The vertex, where there is one.
+        index: Option<usize>,
+    },
+    /// A triangle names a vertex that does not exist, or repeats one.
+    Triangle {
+        /// The triangle's index.
+        index: usize,
+        /// Its corners as given.
+        corners: [u32; 3],
+        /// The polygon's vertex count.
+        vertices: usize,
+    },
+    /// `max_vertices` below 3.
+    MaxVertices {
+        /// The value given.
+        value: usize,
+    },
+}
+
+impl fmt::Display for ConvexError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Polygon {
+                reason,
+                index: Some(i),
+            } => write!(f, "invalid polygon: {reason} (vertex {i})"),
+            Self::Polygon {
+                reason,
+                index: None,
+            } => write!(f, "invalid polygon: {reason}"),
+            Self::Triangle {
+                index,
+                corners,
+                vertices,
+            } => write!(
+                f,
+                "invalid triangles[{index}]: {corners:?} (expected three different indices below {vertices})"
+            ),
+            Self::MaxVertices { value } => {
+                write!(f, "invalid max_vertices: {value} (expected at least 3)")
+            }
+        }
+    }
+}
+
+impl core::error::Error for ConvexError {}
+
+/// Twice the signed area of triangle `abc` (positive counter-clockwise).
+fn cross(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+    (b - a).perp_dot(c - a)
+}
+
+/// The convex pieces of `polygon` from its triangulation `triangles` (indices into `polygon`,
+/// either orientation), each a counter-clockwise cycle of vertex indices with at most
+/// `max_vertices` corners. See the module docs.
+///
+/// A corner counts as convex when the turn there is not clockwise by more than a rounding
+/// error (collinear corners are kept). Pieces come in a deterministic order.
+///
+/// # Errors
+/// [`ConvexError`] naming the bad vertex, triangle or `max_vertices`.
+pub fn convex_pieces(
+    polygon: &[DVec2],
+    triangles: &[[u32; 3]],
+    max_vertices: usize,
+) -> Result<Vec<Vec<u32>>, ConvexError> {
+    if polygon.len() < 3 {
+        return Err(ConvexError::Polygon {
+            reason: "fewer than 3 vertices",
+            index: None,
+        });
+    }
+    if let Some(i) = polygon.iter().position(|p| !p.is_finite()) {
+        return Err(ConvexError::Polygon {
+            reason: "a vertex is not finite",
+            index: Some(i),
+        });
+    }
+    if max_vertices < 3 {
+        return Err(ConvexError::MaxVertices {
+            value: max_vertices,
+        });
+    }
+    let n = polygon.len();
+    let mut pieces: Vec<Vec<u32>> = Vec::with_capacity(triangles.len());
+    for (index, &t) in triangles.iter().enumerate() {
+        let bad =
+            t.iter().any(|&k| k as usize >= n) || t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+        if bad {
+            return Err(ConvexError::Triangle {
+                index,
+                corners: t,
+                vertices: n,
+            });
+        }
+        let [a, b, c] = t.map(|k| polygon[k as usize]);
+        pieces.push(if cross(a, b, c) >= 0.0 {
+            t.to_vec()
+        } else {
+            alloc::vec![t[0], t[2], t[1]]
+        });
+    }
+    // Directed edge → the piece it bounds.
+    let mut owner: BTreeMap<(u32, u32), usize> = BTreeMap::new();
+    for (p, piece) in pieces.iter().enumerate() {
+        for k in 0..3 {
+            owner.insert((piece[k], piece[(k + 1) % 3]), p);
+        }
+    }
+    // Internal diagonals (both directions present), longest first; ties by index.
+    let mut diagonals: Vec<(u32, u32)> = owner
+        .keys()
+        .filter(|&&(a, b)| a < b && owner.contains_key(&(b, a)))
+        .copied()
+        .collect();
+    let length = |&(a, b): &(u32, u32)| polygon[a as usize].distance_squared(polygon[b as usize]);
+    diagonals.sort_by(|x, y| length(y).total_cmp(&length(x)).then(x.cmp(y)));
+    // The tolerance for "not clockwise": a rounding error of the cross product's size.
+    let scale = polygon
+        .iter()
+        .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()))
+        .max(f64::MIN_POSITIVE);
+    let eps = 1e-12 * scale * scale;
+    let mut alive = alloc::vec![true; pieces.len()];
+    for (a, b) in diagonals {
+        let (Some(&p), Some(&q)) = (owner.get(&(a, b)), owner.get(&(b, a))) else {
+            continue;
+        };
+        if p == q || !alive[p] || !alive[q] {
+            continue;
+        }
+        let merged = merge(&pieces[p], &pieces[q], a, b);
+        if merged.len() > max_vertices
+            || !convex_at(polygon, &merged, a, eps)
+            || !convex_at(polygon, &merged, b, eps)
+        {
+            continue;
+        }
+        for k in 0..pieces[q].len() {
+            let e = (pieces[q][k], pieces[q][(k + 1) % pieces[q].len()]);
+            if e != (b, a) {
+                owner.insert(e, p);
+            }
+        }
+        owner.remove(&(a, b));
+        owner.remove(&(b, a));
+        pieces[p] = merged;
+        alive[q] = false;
+    }
+    Ok(pieces
+        .into_iter()
+        .zip(alive)
+        .filter_map(|(piece, alive)| alive.then_some(piece))
+        .collect())
+}
+
+/// `p` (with edge `a → b`) and `q` (with edge `b → a`) joined along that edge, counter-clockwise.
+fn merge(p: &[u32], q: &[u32], a: u32, b: u32) -> Vec<u32> {
+    let rotate = |cycle: &[u32], start: u32| -> Vec<u32> {
+        let s = cycle.iter().position(|&v| v == start).unwrap_or(0);
+        cycle[s..].iter().chain(&cycle[..s]).copied().collect()
+    };
+    // p from b round to a, then q from a round to b, without repeating a and b.
+    let mut out = rotate(p, b);
+    let from_a = rotate(q, a);
+    out.extend_from_slice(&from_a[1..from_a.len() - 1]);
+    out
+}
+
+/// Whether the corner at vertex `v` of the cycle `piece` does not turn clockwise.
+fn convex_at(polygon: &[DVec2], piece: &[u32], v: u32, eps: f64) -> bool {
+    let m = piece.len();
+    let Some(k) = piece.iter().position(|&x| x == v) else {
+        return false;
+    };
+    let at = |i: usize| polygon[piece[i] as usize];
+    cross(at((k + m - 1) % m), at(k), at((k + 1) % m)) >= -eps
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn area(polygon: &[DVec2], cycle: &[u32]) -> f64 {
+        let m = cycle.len();
+        (0..m)
+            .map(|i| polygon[cycle[i] as usize].perp_dot(polygon[cycle[(i + 1) % m] as usize]))
+            .sum::<f64>()
+            * 0.5
+    }
+
+    fn assert_convex(polygon: &[DVec2], piece: &[u32]) {
+        let m = piece.len();
+        for k in 0..m {
+            let [a, b, c] = [k, (k + 1) % m, (k + 2) % m].map(|i| polygon[piece[i] as usize]);
+            assert!(
+                cross(a, b, c) >= -1e-12,
+                "not convex at {}: {piece:?}",
+                piece[(k + 1) % m]
+            );
+        }
+    }
+
+    #[test]
+    fn a_convex_polygon_is_one_piece() {
+        let hexagon: Vec<DVec2> = (0..6)
+            .map(|i| {
+                let t = core::f64::consts::TAU * f64::from(i) / 6.0;
+                DVec2::new(crate::math::cos(t), crate::math::sin(t))
+            })
+            .collect();
+        let fan: Vec<[u32; 3]> = (1..5).map(|k| [0, k, k + 1]).collect();
+        let pieces = convex_pieces(&hexagon, &fan, 8).unwrap();
+        assert_eq!(pieces.len(), 1);
+        assert_eq!(pieces[0].len(), 6);
+        // Capped at 4 corners: a hexagon needs at least two pieces of ≤ 4.
+        let capped = convex_pieces(&hexagon, &fan, 4).unwrap();
+        assert!(capped.len() >= 2 && capped.iter().all(|p| p.len() <= 4));
+        let total: f64 = capped.iter().map(|p| area(&hexagon, p)).sum();
+        assert!((total - area(&hexagon, &[0, 1, 2, 3, 4, 5])).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_star_becomes_convex_pieces_that_tile_it() {
+        // A 7-pointed star, clockwise, fan-triangulated from its centre vertex 0.
+        let mut star = alloc::vec![DVec2::ZERO];
+        for i in 0..14 {
+            let t = -core::f64::consts::TAU * f64::from(i) / 14.0;
+            let r = if i % 2 == 0 { 1.0 } else { 0.4 };
+            star.push(DVec2::new(r * crate::math::cos(t), r * crate::math::sin(t)));
+        }
+        // (Vertex 0 is interior: the triangulation of the star with a Steiner centre.)
+        let tris: Vec<[u32; 3]> = (1..=14).map(|k| [0, k, k % 14 + 1]).collect();
+        let pieces = convex_pieces(&star, &tris, 16).unwrap();
+        let want: f64 = tris.iter().map(|t| area(&star, t).abs()).sum();
+        let got: f64 = pieces.iter().map(|p| area(&star, p)).sum();
+        assert!((got - want).abs() < 1e-12 * want, "{got} against {want}");
+        for p in &pieces {
+            assert!(area(&star, p) > 0.0, "counter-clockwise");
+            assert_convex(&star, p);
+        }
+        // Each spike needs a piece of its own: 7 at best, at most 4× that (Hertel–Mehlhorn).
+        assert!((7..=14).contains(&pieces.len()), "{}", pieces.len());
+        assert!(pieces.len() < tris.len());
+    }
+
+    #[test]
+    fn bad_input_is_an_error_naming_it() {
+        let sq = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y];
+        let t = [[0, 1, 2], [0, 2, 3]];
+        assert_eq!(convex_pieces(&sq, &t, 8).unwrap().len(), 1);
+        assert!(matches!(
+            convex_pieces(&sq, &[[0, 1, 9]], 8),
+            Err(ConvexError::Triangle { index: 0, .. })
+        ));
+        assert!(matches!(
+            convex_pieces(&sq, &[[0, 1, 1]], 8),
+            Err(ConvexError::Triangle { .. })
+        ));
+        assert!(matches!(
+            convex_pieces(&sq, &t, 2),
+            Err(ConvexError::MaxVertices { value: 2 })
+        ));
+        let mut nan = sq;
+        nan[2].y = f64::NAN;
+        assert!(matches!(
+            convex_pieces(&nan, &t, 8),
+            Err(ConvexError::Polygon { index: Some(2), .. })
+        ));
+        assert!(convex_pieces(&sq[..2], &[], 8).is_err());
+        let e = convex_pieces(&sq, &t, 2).unwrap_err();
+        assert_eq!(
+            alloc::format!("{e}"),
+            "invalid max_vertices: 2 (expected at least 3)"
+        );
+    }
+
+    /// Every fragment of a grown pattern: convex pieces that tile it, far fewer than its
+    /// triangles.
+    #[cfg(feature = "triangulation")]
+    #[test]
+    fn the_fragments_of_a_pattern_split_into_few_convex_pieces() {
+        use crate::{FractureParams, Outline};
+        let outline = Outline::rectangle(1.1, 0.9).unwrap();
+        let params = FractureParams {
+            crack_length: 0.008,
+            origins: alloc::vec![DVec2::new(0.5, 0.4)],
+            angle_variation_deg: 20.0,
+            wiggle_probability: 0.3,
+            wiggle_angle_deg: 20.0,
+            grid_resolution: 1024,
+            ..FractureParams::DEFAULT
+        };
+        let pattern = crate::grow(&outline, &params).unwrap();
+        let (mut triangles, mut pieces, mut capped) = (0, 0, 0);
+        let fragments = pattern.fragments();
+        for f in &fragments {
+            let tris = crate::triangulate::triangulate(&f.polygon).unwrap();
+            for cap in [usize::MAX, 5] {
+                let p = convex_pieces(&f.polygon, &tris, cap).unwrap();
+                let total: f64 = p.iter().map(|c| area(&f.polygon, c)).sum();
+                // (Shoelace sums of metre coordinates: rounding of order 1e-16 m² per term.)
+                assert!(
+                    (total - f.area).abs() <= 1e-9 * f.area + 1e-14,
+                    "{total} against {}",
+                    f.area
+                );
+                for c in &p {
+                    assert!(c.len() <= cap);
+                    assert_convex(&f.polygon, c);
+                }
+                if cap == 5 {
+                    capped += p.len();
+                } else {
+                    pieces += p.len();
+                }
+            }
+            triangles += tris.len();
+        }
+        let n = fragments.len();
+        assert!(n > 50, "{n} fragments");
+        // Measured: 284 fragments, 3112 triangles, 1089 pieces, 1499 with at most 5 corners.
+        std::println!("{n} fragments: {triangles} triangles, {pieces} pieces, {capped} capped");
+        assert!(
+            pieces * 2 < triangles,
+            "{pieces} pieces from {triangles} triangles"
+        );
+        assert!(
+            capped * 3 < triangles * 2,
+            "{capped} capped pieces from {triangles} triangles"
+        );
+    }
+}
