@@ -7,7 +7,8 @@
 //!   the charge and the pane's pose into the pattern's crack length and origin, and one call
 //!   shatters the pane into shards with prism meshes and exact mass properties.
 //! - Each shard becomes a rapier rigid body with the shard's own mass properties and its exact
-//!   shape as a compound of convex pieces: one triangular prism per triangle of the fragment.
+//!   shape as a compound of convex prisms: the fragment's convex pieces of at most four corners
+//!   (`fracture::convex`, Hertel–Mehlhorn on its triangulation), each extruded.
 //!   The ground (a half-space) and the frame are fixed colliders.
 //! - Shards collide with the ground and the frame, not with each other: they start edge to
 //!   edge, and contacts between them during the blast would change the impulses the loader
@@ -24,9 +25,12 @@
 //!   It exits with an error if nothing comes to rest in 20 s or a shard rests more than 1 cm
 //!   below the ground (the depth is measured on the exact shard, vertex by vertex).
 //!
-//! Why not one convex hull per shard: measured here, the hull of a non-convex shard (or any
-//! prism with six or more sides) sinks through rapier 0.36's half-space and keeps rocking on
-//! a box ground; the compound of triangular prisms rests.
+//! Why pieces of at most four corners, measured here: the hull of a non-convex shard, or any
+//! prism with six or more sides, sinks through rapier 0.36's half-space and keeps rocking on a
+//! box ground (with uncapped convex pieces the shards never come to rest); pieces of up to five
+//! corners rest but dip 15 mm into the ground on impact; up to four corners, 5.5 mm, and the
+//! run takes half the wall time of one triangular prism per triangle (12.1 s against 24.2 s,
+//! same machine, back to back), which dipped 8.5 mm.
 //!
 //! Conversions: rapier 0.36's maths are glam 0.33 types (through `glamx`); the core crates use
 //! glam 0.34. Values cross the boundary by value as arrays (`to_rapier`, `from_rapier`): a copy
@@ -41,6 +45,7 @@ use blast_core::curves::{Burst, Charge};
 use blast_core::glam::{DQuat, DVec3};
 use blast_core::loading::{BlastLoader, BodyHandle, BodyShape, LoadingParams};
 use blast_core::panel::PanelGranularity;
+use fracture::convex::convex_pieces;
 use fracture::coupling::{CouplingParams, Material, Pane};
 use fracture::shatter::{PaneShard, ShatterParams, shatter};
 use fracture::{FractureParams, Outline};
@@ -52,6 +57,8 @@ const PANE: [f64; 3] = [1.1, 0.9, 0.006];
 const PANE_CENTRE_Y: f64 = 1.45;
 /// Occupancy-grid cells along the pane's longer side.
 const GRID: u32 = 2048;
+/// The most corners of a convex piece of a shard (see the module docs).
+const MAX_CORNERS: usize = 4;
 /// Shards smaller than this fly as dust, m².
 const DUST_AREA: f64 = 1e-4;
 /// Time step while the blast loads the shards, s.
@@ -80,14 +87,16 @@ fn pose_from_rapier(body: &RigidBody) -> Pose {
     )
 }
 
-/// The shard's exact shape: one triangular prism per triangle of its fragment, in the shard
-/// frame (centre of mass at the origin).
+/// The shard's exact shape: one convex prism per convex piece of its fragment (at most
+/// [`MAX_CORNERS`] corners each, `fracture::convex`), in the shard frame (centre of mass at the
+/// origin).
 fn prisms(shard: &PaneShard, thickness: f64) -> Option<SharedShape> {
     let h = 0.5 * thickness;
     let centre = shard.position.truncate();
-    let mut parts = Vec::with_capacity(shard.triangles.len());
-    for t in &shard.triangles {
-        let points: Vec<Vector> = t
+    let pieces = convex_pieces(&shard.fragment.polygon, &shard.triangles, MAX_CORNERS).ok()?;
+    let mut parts = Vec::with_capacity(pieces.len());
+    for piece in &pieces {
+        let points: Vec<Vector> = piece
             .iter()
             .flat_map(|&i| {
                 let p = shard.fragment.polygon[i as usize] - centre;

@@ -10,8 +10,8 @@
 //! compound is the shard's exact shape.
 //!
 //! `max_vertices` caps a piece's corners: some engines' convex–plane contacts are fragile with
-//! many-sided prisms (rapier 0.36 lets hexagonal prisms sink through its half-space), so a cap of
-//! 5 keeps every piece a pentagonal prism or smaller.
+//! many-sided prisms. With rapier 0.36, prisms of six or more sides sink through its half-space;
+//! the `rapier_window` example uses a cap of 4, which rests best of those it measured.
 //!
 //! ```
 //! use fracture::convex::convex_pieces;
