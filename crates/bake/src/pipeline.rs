@@ -283,31 +283,46 @@ fn charges_of(scene: &LoadedScene) -> Result<Vec<(Charge, f64)>, BakeError> {
             count: scene.scene.charges.len(),
         });
     }
-    scene
-        .scene
-        .charges
-        .iter()
-        .enumerate()
-        .map(|(index, c)| {
-            let at = format!("charges[{index}]");
-            let explosive = c.explosive().map_err(|error| BakeError::UnknownExplosive {
-                scene: scene.source.clone(),
-                index,
-                error,
-            })?;
-            let burst = match c.burst {
-                BurstSpec::FreeAir => Burst::FreeAir,
-                BurstSpec::Surface => Burst::Surface,
-            };
-            let w = explosive
-                .validate()
-                .map_err(|e| BakeError::blast(&scene.source, &at, e))?
-                .tnt_equivalent_mass(c.mass);
-            let charge = Charge::new(DVec3::from_array(c.position), w, burst)
-                .map_err(|e| BakeError::blast(&scene.source, &at, e))?;
-            Ok((charge, c.detonation_time))
-        })
+    (0..scene.scene.charges.len())
+        .map(|index| charge(scene, index))
         .collect()
+}
+
+/// Charge `index` of the scene as blast-core sees it (TNT equivalent, by the pressure factor)
+/// with its detonation time, s: what the bake simulates (the viewer's plots use it too).
+///
+/// # Errors
+/// A [`BakeError`] for an unknown explosive or an invalid charge, or `charges` for an index
+/// out of range.
+pub fn charge(scene: &LoadedScene, index: usize) -> Result<(Charge, f64), BakeError> {
+    let at = format!("charges[{index}]");
+    let Some(c) = scene.scene.charges.get(index) else {
+        return Err(BakeError::blast(
+            &scene.source,
+            &at,
+            blast_core::BlastError::UnknownIndex {
+                what: "charge",
+                index,
+                len: scene.scene.charges.len(),
+            },
+        ));
+    };
+    let explosive = c.explosive().map_err(|error| BakeError::UnknownExplosive {
+        scene: scene.source.clone(),
+        index,
+        error,
+    })?;
+    let burst = match c.burst {
+        BurstSpec::FreeAir => Burst::FreeAir,
+        BurstSpec::Surface => Burst::Surface,
+    };
+    let w = explosive
+        .validate()
+        .map_err(|e| BakeError::blast(&scene.source, &at, e))?
+        .tnt_equivalent_mass(c.mass);
+    let charge = Charge::new(DVec3::from_array(c.position), w, burst)
+        .map_err(|e| BakeError::blast(&scene.source, &at, e))?;
+    Ok((charge, c.detonation_time))
 }
 
 /// The most charges a scene may have (each has its own loader over every body).

@@ -125,22 +125,26 @@ pub(crate) fn fracture_pane(
         fragments: 1,
         pattern_png: None,
     };
-    // The plain loads, strongest first (a stable sort: equal peaks keep the scene's order).
-    let mut loads = job
-        .charges
-        .iter()
-        .map(|c| coupling::pane_load(c, job.pose, width, height, thickness).map_err(blast))
-        .collect::<Result<Vec<_>, _>>()?;
-    loads.sort_by(|a, b| b.peak_pressure.total_cmp(&a.peak_pressure));
-    let Some(strongest) = loads.first() else {
-        return Err(BakeError::blast(
-            scene,
-            format!("object '{name}'"),
-            blast_core::BlastError::invalid("charges", 0.0, "at least one charge"),
-        ));
+    // The plain load of the strongest charge (the first of equal ones). The coupled mode gets
+    // its loads from the coupling instead, so that each is computed once.
+    let strongest = || -> Result<coupling::PaneLoad, BakeError> {
+        let mut best: Option<coupling::PaneLoad> = None;
+        for c in job.charges {
+            let load = coupling::pane_load(c, job.pose, width, height, thickness).map_err(blast)?;
+            if best.is_none_or(|b| load.peak_pressure > b.peak_pressure) {
+                best = Some(load);
+            }
+        }
+        best.ok_or_else(|| {
+            blast(blast_core::BlastError::invalid(
+                "charges",
+                0.0,
+                "at least one charge",
+            ))
+        })
     };
-    report.peak_pressure = strongest.peak_pressure;
     let Some(shape) = fracture_spec.pattern_shape() else {
+        report.peak_pressure = strongest()?.peak_pressure;
         return Ok((report, None));
     };
     let (crack_length, origins) = match fracture_spec {
@@ -168,6 +172,7 @@ pub(crate) fn fracture_pane(
                         object: name.into(),
                         error,
                     })?;
+                report.peak_pressure = report.peak_pressure.max(response.load.peak_pressure);
                 if let Some(seed) = response.seed {
                     seeds.push((response.load.peak_pressure, seed));
                 }
@@ -196,6 +201,8 @@ pub(crate) fn fracture_pane(
             origin,
             ..
         } => {
+            let strongest = strongest()?;
+            report.peak_pressure = strongest.peak_pressure;
             // Strictly inside the outline, as the fracture crate requires.
             let inset = 0.5 * width.max(height) / f64::from(GRID);
             let origin = origin.map(DVec2::from_array).unwrap_or(strongest.nearest);

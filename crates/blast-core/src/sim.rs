@@ -172,6 +172,13 @@ struct Detonation {
     at: f64,
 }
 
+impl Detonation {
+    /// Whether the charge has gone off by world time `time` (one at 0 has from the start).
+    fn gone_off(&self, time: f64) -> bool {
+        time > self.at || self.at == 0.0
+    }
+}
+
 impl World {
     /// An empty world with one charge; time 0 is the detonation.
     ///
@@ -542,7 +549,7 @@ impl World {
                         since = Some(since.map_or(s + d.at, |x: f64| x.min(s + d.at)));
                     }
                     end = end.max(at + d.at);
-                    all_finished &= self.time > d.at || d.at == 0.0;
+                    all_finished &= d.gone_off(self.time);
                 }
             }
         }
@@ -568,7 +575,7 @@ impl World {
     pub fn all_loaded(&self) -> bool {
         self.charges
             .iter()
-            .all(|d| (self.time > d.at || d.at == 0.0) && d.loader.all_finished())
+            .all(|d| d.gone_off(self.time) && d.loader.all_finished())
     }
 
     /// The panels of body `i`, body-local.

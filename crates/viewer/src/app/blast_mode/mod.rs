@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use blast_core::curves::{Burst, Charge};
+use blast_core::curves::Charge;
 use eframe::egui::{self, Color32, Sense, Vec2};
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
 use glam::{DVec3, Vec3};

@@ -3,15 +3,10 @@
 use super::*;
 
 impl BlastMode {
-    /// The charge of the tuned scene as blast-core sees it (TNT equivalent).
+    /// The first charge of the tuned scene as the bake simulates it (TNT equivalent).
     pub(super) fn charge(&self) -> Option<Charge> {
         let s = self.tuned_scene()?;
-        let c = s.scene.charges.first()?;
-        let burst = match c.burst {
-            BurstSpec::FreeAir => Burst::FreeAir,
-            BurstSpec::Surface => Burst::Surface,
-        };
-        Charge::new(DVec3::from_array(c.position), c.tnt_mass().ok()?, burst).ok()
+        bake::pipeline::charge(&s, 0).ok().map(|(c, _)| c)
     }
 
     pub(super) fn plots(&mut self, ui: &mut egui::Ui) {
