@@ -226,3 +226,64 @@ fn loader_step_with_invalid_dt_clears_the_previous_loads() {
     );
     assert!(loads.is_empty(), "stale loads: {loads:?}");
 }
+
+/// A crack length of 1e300 m (valid: finite and positive) on a thin triangle: the first
+/// stretch of each crack ran some 1e300 m past the grid, the grid split it into at most 2^20
+/// pieces of far more than the 240 cells its rasteriser handles, and a cell index ran off the
+/// grid. Long stretches are now clipped to the grid first. (Found by the `fracture` target;
+/// the three corners and parameters are the ones a random search replayed it with.)
+#[test]
+fn crack_length_of_many_panes_grows_without_panicking() {
+    use fracture::glam::DVec2;
+    use fracture::{ForkChoice, FractureParams, Outline, ShatterParams, shatter};
+    let cases = [
+        (
+            [(8.56, 0.0), (0.133646, 0.159839), (0.88, 0.0)],
+            ForkChoice::Fifo,
+            211,
+            9_061_126_709_240_210_848,
+            235,
+            253,
+        ),
+        (
+            [(125.05, 4.59), (-64.69, 0.0), (0.0, 0.08025)],
+            ForkChoice::Random,
+            71,
+            9_898_841_172_868_672_493,
+            294,
+            232,
+        ),
+    ];
+    for (corners, fork_choice, grid_resolution, seed, max_edges, max_rounds) in cases {
+        let outline = Outline::new(corners.iter().map(|&(x, y)| DVec2::new(x, y)).collect())
+            .expect("a simple triangle");
+        let params = FractureParams {
+            crack_length: 1e300,
+            origins: vec![],
+            direction_deg: None,
+            branch_angle_deg: 1.0,
+            angle_variation_deg: 1.0,
+            wiggle_probability: 1e-300,
+            wiggle_angle_deg: 0.0,
+            fork_choice,
+            grid_resolution,
+            seed,
+            max_edges,
+            max_rounds,
+        };
+        let slab = ShatterParams {
+            thickness: 1.0,
+            density: 1.0,
+            uv: None,
+        };
+        // No fork before the cracks reach the outline: the first round's rays cut the
+        // triangle into pieces whose areas add up to the triangle's.
+        let shattered = shatter(&outline, &params, &slab).expect("valid parameters");
+        let area: f64 = shattered.shards.iter().map(|s| s.fragment.area).sum();
+        let expected = outline.area();
+        assert!(
+            (area - expected).abs() <= 1e-9 * expected,
+            "fragments cover {area} m² of {expected} m²"
+        );
+    }
+}

@@ -190,10 +190,20 @@ impl Grid {
         found: &mut Vec<u32>,
     ) -> bool {
         let f = self.frame();
-        let a = (p - f.origin) * f.inv_cell;
-        let b = (q - f.origin) * f.inv_cell;
-        let d = b - a;
-        let major = d.x.abs().max(d.y.abs());
+        let mut a = (p - f.origin) * f.inv_cell;
+        let mut b = (q - f.origin) * f.inv_cell;
+        let mut d = b - a;
+        let mut major = d.x.abs().max(d.y.abs());
+        // A segment far longer than the grid (a crack length of many panes) is first clipped
+        // to the grid and a margin: its pieces must stay within `PIECE_CELLS` each.
+        if major > 2.0 * f64::from(f.nx + f.ny) + 2.0 * PIECE_CELLS {
+            let Some((c, e)) = clip(a, b, f64::from(f.nx), f64::from(f.ny), 2.0) else {
+                return false;
+            };
+            (a, b) = (c, e);
+            d = b - a;
+            major = d.x.abs().max(d.y.abs());
+        }
         // Long segments in pieces that share their ends (NaN makes one piece).
         let pieces = if major > PIECE_CELLS {
             math::ceil(major / PIECE_CELLS).min(f64::from(1u32 << 20)) as u32
@@ -567,4 +577,34 @@ mod tests {
         assert!(g.occupants(4, 4).is_empty());
         assert_eq!(g.memory().tiles, 0);
     }
+}
+
+/// The part of the segment `a`–`b` inside `[-margin, nx + margin] × [-margin, ny + margin]`
+/// (Liang–Barsky), or `None` where none is or a coordinate is not finite.
+fn clip(a: DVec2, b: DVec2, nx: f64, ny: f64, margin: f64) -> Option<(DVec2, DVec2)> {
+    let d = b - a;
+    if !(a.is_finite() && d.is_finite()) {
+        return None;
+    }
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-d.x, a.x + margin),
+        (d.x, nx + margin - a.x),
+        (-d.y, a.y + margin),
+        (d.y, ny + margin - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then(|| (a + d * t0, a + d * t1))
 }
