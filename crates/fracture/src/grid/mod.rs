@@ -369,6 +369,36 @@ impl Grid {
     }
 }
 
+/// The part of the segment `a`–`b` inside `[-margin, nx + margin] × [-margin, ny + margin]`
+/// (Liang–Barsky), or `None` where none is or a coordinate is not finite.
+fn clip(a: DVec2, b: DVec2, nx: f64, ny: f64, margin: f64) -> Option<(DVec2, DVec2)> {
+    let d = b - a;
+    if !(a.is_finite() && d.is_finite()) {
+        return None;
+    }
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-d.x, a.x + margin),
+        (d.x, nx + margin - a.x),
+        (-d.y, a.y + margin),
+        (d.y, ny + margin - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then(|| (a + d * t0, a + d * t1))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -577,34 +607,4 @@ mod tests {
         assert!(g.occupants(4, 4).is_empty());
         assert_eq!(g.memory().tiles, 0);
     }
-}
-
-/// The part of the segment `a`–`b` inside `[-margin, nx + margin] × [-margin, ny + margin]`
-/// (Liang–Barsky), or `None` where none is or a coordinate is not finite.
-fn clip(a: DVec2, b: DVec2, nx: f64, ny: f64, margin: f64) -> Option<(DVec2, DVec2)> {
-    let d = b - a;
-    if !(a.is_finite() && d.is_finite()) {
-        return None;
-    }
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [
-        (-d.x, a.x + margin),
-        (d.x, nx + margin - a.x),
-        (-d.y, a.y + margin),
-        (d.y, ny + margin - a.y),
-    ] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let t = q / p;
-            if p < 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
-            }
-        }
-    }
-    (t0 <= t1).then(|| (a + d * t0, a + d * t1))
 }
