@@ -125,6 +125,17 @@ pub enum BakeError {
         #[source]
         error: fracture::shatter::ShatterError,
     },
+    /// A body's collider for the contact simulation could not be built (a shard whose pieces
+    /// have no convex hull, a degenerate mesh).
+    #[error("{scene}: {at}: no collider for the contact simulation: {reason}")]
+    Collider {
+        /// The scene.
+        scene: String,
+        /// The object or shard.
+        at: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// The glTF document is invalid (a bug: the bake builds it).
     #[error("{scene}: {error}")]
     Gltf {

@@ -88,13 +88,14 @@ pub struct Node {
 pub struct Track {
     /// Index into [`Document::nodes`].
     pub node: usize,
-    /// One translation per sample time.
+    /// One translation per sample time, for the first samples of the animation: a track may
+    /// stop early (a body come to rest holds its last pose), never later.
     pub translations: Vec<[f32; 3]>,
-    /// One unit quaternion `[x, y, z, w]` per sample time.
+    /// One unit quaternion `[x, y, z, w]` per translation.
     pub rotations: Vec<[f32; 4]>,
 }
 
-/// One animation; all tracks share the sample times.
+/// One animation; all tracks share the sample times (a track may use only the first of them).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Animation {
     /// Name shown in DCC tools.
@@ -289,7 +290,10 @@ impl Document {
                         a.name, t.node
                     ));
                 }
-                if t.translations.len() != a.times.len() || t.rotations.len() != a.times.len() {
+                if t.translations.is_empty()
+                    || t.translations.len() > a.times.len()
+                    || t.rotations.len() != t.translations.len()
+                {
                     return err(format!(
                         "animation {} track for node {} has the wrong sample count",
                         a.name, t.node
@@ -352,9 +356,22 @@ impl Document {
         for a in &self.animations {
             let times: Vec<[f32; 1]> = a.times.iter().map(|&t| [t]).collect();
             let input = w.floats(&times, "SCALAR", true);
+            // A shorter track's input: the first samples of the same buffer view.
+            let times_view = w.views.len() - 1;
+            let mut inputs: Vec<(usize, usize)> = vec![(times.len(), input)];
             let mut samplers = Vec::new();
             let mut channels = Vec::new();
             for t in &a.tracks {
+                let n = t.translations.len();
+                let input = match inputs.iter().find(|(len, _)| *len == n) {
+                    Some(&(_, accessor)) => accessor,
+                    None => {
+                        let mm = min_max(&times[..n]);
+                        let accessor = w.accessor(times_view, 0, FLOAT, n, "SCALAR", Some(mm));
+                        inputs.push((n, accessor));
+                        accessor
+                    }
+                };
                 let tr = w.floats(&t.translations, "VEC3", false);
                 let ro = w.floats(&t.rotations, "VEC4", false);
                 for (path, output) in [("translation", tr), ("rotation", ro)] {
@@ -559,6 +576,45 @@ mod tests {
             u32::from_le_bytes(bytes[8..12].try_into().unwrap()) as usize,
             bytes.len()
         );
+    }
+
+    /// A track that stops early (a body at rest) reads back with its own, shorter input: the
+    /// first sample times, with their own min and max, on the same buffer view.
+    #[test]
+    fn a_short_track_reads_back_with_the_first_sample_times() {
+        let mut d = doc();
+        let mut short = d.animations[0].tracks[0].clone();
+        short.node = 0;
+        short.translations.truncate(2);
+        short.rotations.truncate(2);
+        d.animations[0].tracks.push(short);
+        let bytes = d.to_glb().unwrap();
+        let g = gltf::Gltf::from_slice(&bytes).unwrap();
+        let blob = g.blob.as_deref().unwrap();
+        let anim = g.animations().next().unwrap();
+        let counts: Vec<(usize, Vec<f32>)> = anim
+            .channels()
+            .map(|c| {
+                let r = c.reader(|_| Some(blob));
+                let times: Vec<f32> = r.read_inputs().unwrap().collect();
+                (c.target().node().index(), times)
+            })
+            .collect();
+        assert_eq!(counts[0], (1, vec![0.0, 0.5, 1.0]));
+        assert_eq!(counts[2], (0, vec![0.0, 0.5]));
+        let input = anim.samplers().nth(2).unwrap().input();
+        assert_eq!(input.max(), Some(serde_json::json!([0.5])));
+        // Longer than the animation, or translations and rotations of different lengths: refused.
+        let mut long = d.clone();
+        long.animations[0].tracks[1].translations.push([0.0; 3]);
+        assert!(long.to_glb().is_err());
+        long.animations[0].tracks[1]
+            .rotations
+            .push([0.0, 0.0, 0.0, 1.0]);
+        long.animations[0].tracks[1]
+            .rotations
+            .push([0.0, 0.0, 0.0, 1.0]);
+        assert!(long.to_glb().is_err());
     }
 
     #[test]

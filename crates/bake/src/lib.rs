@@ -34,6 +34,7 @@
 //! run and platform.
 
 pub mod cli;
+pub mod contacts;
 pub mod error;
 pub mod glb;
 pub mod mesh_io;

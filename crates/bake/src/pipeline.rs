@@ -19,6 +19,10 @@
 //!    blast shadows. The world is stepped at the loading time step until every
 //!    body has finished loading, then at the ballistic time step, and every body's pose is
 //!    sampled at the output frame rate.
+//! 4. With `[simulation] contacts = "full"` or `"ground"`, rapier3d moves the bodies instead
+//!    (see [`crate::contacts`]): the world computes the blast loads at rapier's poses each
+//!    loading step, rapier integrates them with gravity and contacts, and the animation ends
+//!    once everything is at rest.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -31,10 +35,11 @@ use blast_core::panel::PanelGranularity;
 use blast_core::sim::{SimParams, World};
 use glam::{DQuat, DVec3, EulerRot};
 
+use crate::contacts::{BodySetup, ContactWorld, Shape};
 use crate::error::{BakeError, SceneError};
 use crate::glb::{self, AlphaMode, Document, Material};
 use crate::mesh_io;
-use crate::scene::{BurstSpec, LoadedScene, ObjectSpec, ShapeSpec};
+use crate::scene::{BurstSpec, Contacts, LoadedScene, ObjectSpec, ShapeSpec};
 use crate::shards::{PaneJob, PaneReport, fracture_pane};
 
 /// Settings of [`simulate`] that override the scene's own.
@@ -65,8 +70,8 @@ fn material_index(name: &str) -> Option<usize> {
     MATERIALS.iter().position(|m| m.0 == name)
 }
 
-/// The bake's material called `name` (`glass`, `brick`, `concrete`, `frame`, `wood`, `steel`
-/// or `glass-interior`, the shards' broken edges), as it writes it into the glTF.
+/// The bake's material called `name` (`glass`, `brick`, `concrete`, `frame`, `wood`, `steel`,
+/// `glass-interior` for the shards' broken edges, or `ground`), as it writes it into the glTF.
 pub fn material(name: &str) -> Option<Material> {
     materials().into_iter().find(|m| m.name == name)
 }
@@ -101,8 +106,20 @@ fn materials() -> Vec<Material> {
         transmission: None,
         double_sided: false,
     });
+    out.push(Material {
+        name: "ground".into(),
+        base_color: [0.32, 0.32, 0.3, 1.0],
+        metallic: 0.0,
+        roughness: 0.95,
+        alpha_mode: AlphaMode::Opaque,
+        transmission: None,
+        double_sided: false,
+    });
     out
 }
+
+/// Index of the ground's material in [`Baked::materials`].
+const GROUND_MATERIAL: usize = MATERIALS.len() + 1;
 
 /// One body of a baked animation.
 #[derive(Clone, Debug)]
@@ -161,6 +178,16 @@ pub struct Baked {
     pub world: World,
     /// Phase times.
     pub timings: Timings,
+    /// When every moving body had come to rest, s (contacts only; `None` if they had not by
+    /// the end). The animation ends there.
+    pub rest_time: Option<f64>,
+    /// Same-pane shard pairs still held apart at the end (contacts only).
+    pub held_pairs: usize,
+    /// Kinetic plus potential energy of the moving bodies at each sample, J (contacts only:
+    /// rapier's velocities; empty without contacts).
+    pub energy: Vec<f64>,
+    /// The first sample at which every body had finished loading (contacts only).
+    pub loaded_at_sample: Option<usize>,
 }
 
 /// An object after expansion of arrays, in world coordinates.
@@ -436,7 +463,7 @@ pub fn simulate(
     let mut timings = Timings::default();
     let sim_spec = &scene.scene.simulation;
     let fps = overrides.fps.unwrap_or(scene.scene.output.fps);
-    let duration = overrides.duration.unwrap_or(sim_spec.duration);
+    let duration = overrides.duration.unwrap_or(sim_spec.max_duration());
     let seed = overrides.seed.unwrap_or(sim_spec.seed);
     if !(fps.is_finite() && (1.0..=1000.0).contains(&fps)) {
         return Err(BakeError::argument("fps", fps, "a number in [1, 1000]"));
@@ -464,6 +491,8 @@ pub fn simulate(
     let mut bodies: Vec<BakedBody> = Vec::new();
     let mut panes = Vec::new();
 
+    let mut setups: Vec<BodySetup> = Vec::new();
+    let mut pane_count = 0u32;
     let instances = expand(scene);
     for inst in &instances {
         let spec = inst.spec;
@@ -498,6 +527,8 @@ pub fn simulate(
             timings.fracture += tf.elapsed().as_secs_f64();
             panes.push(report);
             if let Some(shards) = shards {
+                let pane = pane_count;
+                pane_count += 1;
                 for (k, shard) in shards.into_iter().enumerate() {
                     let id = world
                         .add_body_with_mass(
@@ -513,6 +544,13 @@ pub fn simulate(
                                 e,
                             )
                         })?;
+                    setups.push(BodySetup {
+                        shape: Shape::Pieces(shard.pieces),
+                        pane: Some(pane),
+                        fixed: false,
+                        world_index: id,
+                        name: format!("object '{}' shard {k}", inst.name),
+                    });
                     meshes.push(shard.render);
                     mesh_keys.push(String::new());
                     bodies.push(BakedBody {
@@ -561,6 +599,26 @@ pub fn simulate(
         };
         let id =
             id.map_err(|e| BakeError::blast(&scene.source, format!("object '{}'", inst.name), e))?;
+        let shape = match spec.shape {
+            ShapeSpec::Box { .. } | ShapeSpec::Pane { .. } => {
+                let (lo, hi) = mesh.aabb();
+                Shape::Cuboid {
+                    centre: 0.5 * (lo + hi),
+                    half: 0.5 * (hi - lo),
+                }
+            }
+            ShapeSpec::Gltf { .. } if spec.fixed => {
+                Shape::TriMesh(mesh.vertices().to_vec(), mesh.triangles().to_vec())
+            }
+            ShapeSpec::Gltf { .. } => Shape::Hull(mesh.vertices().to_vec()),
+        };
+        setups.push(BodySetup {
+            shape,
+            pane: None,
+            fixed: spec.fixed,
+            world_index: id,
+            name: format!("object '{}'", inst.name),
+        });
         bodies.push(BakedBody {
             name: inst.name.clone(),
             mesh: mesh_index,
@@ -581,6 +639,39 @@ pub fn simulate(
     let ts = Instant::now();
     let frames = (duration * fps).round().max(1.0) as usize;
     let times: Vec<f64> = (0..=frames).map(|k| k as f64 / fps).collect();
+    let contacts = sim_spec.contacts;
+    if contacts != Contacts::None {
+        let mut contact = ContactWorld::new(
+            &scene.source,
+            &world,
+            setups,
+            scene.scene.ground.as_ref(),
+            contacts,
+        )?;
+        let run = run_contacts(
+            scene,
+            &mut world,
+            &mut contact,
+            &mut bodies,
+            &times,
+            &mut progress,
+        )?;
+        timings.simulate = ts.elapsed().as_secs_f64();
+        return Ok(Baked {
+            scene: scene.clone(),
+            times: run.times,
+            bodies,
+            meshes,
+            materials,
+            panes,
+            world,
+            timings,
+            rest_time: run.rest_time,
+            held_pairs: contact.held_pairs(),
+            energy: run.energy,
+            loaded_at_sample: run.loaded_at_sample,
+        });
+    }
     let mut loaded_seen = vec![false; bodies.len()];
     for (k, &t) in times.iter().enumerate() {
         while world.time() < t - 1e-12 {
@@ -629,6 +720,106 @@ pub fn simulate(
         panes,
         world,
         timings,
+        rest_time: None,
+        held_pairs: 0,
+        energy: Vec::new(),
+        loaded_at_sample: None,
+    })
+}
+
+/// How long every moving body must stay slow to count as at rest, s.
+const REST_HOLD: f64 = 0.25;
+
+/// What [`run_contacts`] sampled.
+struct ContactRun {
+    times: Vec<f64>,
+    rest_time: Option<f64>,
+    energy: Vec<f64>,
+    loaded_at_sample: Option<usize>,
+}
+
+/// The contact simulation: blast loading into rapier at `dt`, then rapier alone at
+/// `contact_dt`, sampled at `times` until every moving body has been at rest for
+/// [`REST_HOLD`] (the animation ends at the first sample of that stretch) or the last time.
+fn run_contacts(
+    scene: &LoadedScene,
+    world: &mut World,
+    contact: &mut ContactWorld,
+    bodies: &mut [BakedBody],
+    times: &[f64],
+    progress: &mut impl FnMut(f64),
+) -> Result<ContactRun, BakeError> {
+    let sim_spec = &scene.scene.simulation;
+    let mut time = 0.0;
+    let mut sampled = Vec::new();
+    let mut loaded_seen = vec![false; bodies.len()];
+    let mut slow_since: Option<(usize, f64)> = None;
+    let mut energy = Vec::new();
+    let mut loaded_at_sample = None;
+    let ground = scene.scene.ground.map_or(0.0, |g| g.height);
+    for (k, &t) in times.iter().enumerate() {
+        while time < t - 1e-12 {
+            let loading = !world.all_loaded();
+            let dt = if loading {
+                sim_spec.dt
+            } else {
+                sim_spec.contact_dt
+            };
+            let dt = dt.min(t - time).max(1e-9);
+            contact.step(&scene.source, world, dt, loading)?;
+            time += dt;
+            if loading {
+                for (i, (b, seen)) in bodies.iter_mut().zip(loaded_seen.iter_mut()).enumerate() {
+                    if *seen {
+                        continue;
+                    }
+                    if let Some(id) = b.world_index
+                        && let Ok(Some(at)) = world.loading_finished_at(id)
+                    {
+                        *seen = true;
+                        b.loading_finished = Some(at);
+                        b.speed_after_loading = contact.velocity(i).length();
+                    }
+                }
+            }
+        }
+        for (i, b) in bodies.iter_mut().enumerate() {
+            b.poses.push(contact.pose(i));
+        }
+        contact.update_rolling();
+
+        sampled.push(t);
+        energy.push(contact.energy(ground));
+        if loaded_at_sample.is_none() && world.all_loaded() {
+            loaded_at_sample = Some(k);
+        }
+        progress((k + 1) as f64 / times.len() as f64);
+        if world.all_loaded() && contact.all_slow() {
+            let (first, since) = *slow_since.get_or_insert((k, t));
+            if t - since >= REST_HOLD - 1e-9 {
+                // End at the first sample of the rest.
+                sampled.truncate(first + 1);
+                energy.truncate(first + 1);
+                for b in bodies.iter_mut() {
+                    b.poses.truncate(first + 1);
+                }
+                progress(1.0);
+                return Ok(ContactRun {
+                    times: sampled,
+                    rest_time: Some(since),
+                    energy,
+                    loaded_at_sample,
+                });
+            }
+        } else {
+            slow_since = None;
+        }
+    }
+    Ok(ContactRun {
+        times: sampled,
+        rest_time: None,
+        energy,
+        loaded_at_sample,
     })
 }
 
@@ -643,9 +834,11 @@ fn subdivision_area(mesh: &Mesh) -> f64 {
 }
 
 impl Baked {
-    /// The glTF document: one node per body, one animation.
+    /// The glTF document: one node per body, one animation, and a floor where the scene has
+    /// a ground. A body's track ends at its last move: a body at rest (asleep in the contact
+    /// simulation) emits no further keyframes, so idle time does not grow the file.
     pub fn to_document(&self) -> Document {
-        let nodes = self
+        let mut nodes: Vec<glb::Node> = self
             .bodies
             .iter()
             .map(|b| {
@@ -663,30 +856,89 @@ impl Baked {
             .iter()
             .enumerate()
             .filter(|(_, b)| !b.fixed)
-            .map(|(i, b)| glb::Track {
-                node: i,
-                translations: b
+            .map(|(i, b)| {
+                let translations: Vec<[f32; 3]> = b
                     .poses
                     .iter()
                     .map(|p| p.position.as_vec3().to_array())
-                    .collect(),
-                rotations: b
+                    .collect();
+                let rotations: Vec<[f32; 4]> = b
                     .poses
                     .iter()
                     .map(|p| p.rotation.as_quat().normalize().to_array())
-                    .collect(),
+                    .collect();
+                // The samples up to the last one that differs from the final pose.
+                let last = translations.len().saturating_sub(1);
+                let moved = (0..last)
+                    .rev()
+                    .find(|&k| {
+                        translations[k] != translations[last] || rotations[k] != rotations[last]
+                    })
+                    .map_or(1, |k| k + 2);
+                glb::Track {
+                    node: i,
+                    translations: translations[..moved].to_vec(),
+                    rotations: rotations[..moved].to_vec(),
+                }
             })
             .collect();
+        let mut meshes = self.meshes.clone();
+        if let Some(ground) = &self.scene.scene.ground {
+            meshes.push(self.floor_mesh(ground.height));
+            nodes.push(glb::Node {
+                name: "ground".into(),
+                mesh: Some(meshes.len() - 1),
+                translation: [0.0; 3],
+                rotation: [0.0, 0.0, 0.0, 1.0],
+            });
+        }
         let animations = vec![glb::Animation {
             name: "blast".into(),
             times: self.times.iter().map(|&t| t as f32).collect(),
             tracks,
         }];
         Document {
-            meshes: self.meshes.clone(),
+            meshes,
             materials: self.materials.clone(),
             nodes,
             animations,
+        }
+    }
+
+    /// The floor: a square at the ground's height, facing up, covering every body's sampled
+    /// positions with 1 m to spare (at least 4 m across), centred on them.
+    fn floor_mesh(&self, height: f64) -> glb::Mesh {
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for p in self.bodies.iter().flat_map(|b| &b.poses) {
+            lo = lo.min(p.position);
+            hi = hi.max(p.position);
+        }
+        if !lo.is_finite() {
+            (lo, hi) = (DVec3::ZERO, DVec3::ZERO);
+        }
+        let centre = 0.5 * (lo + hi);
+        let half = (0.5 * (hi.x - lo.x).max(hi.z - lo.z) + 1.0).max(2.0);
+        let y = height as f32;
+        let corner = |dx: f64, dz: f64| glb::Vertex {
+            position: [(centre.x + dx) as f32, y, (centre.z + dz) as f32],
+            normal: [0.0, 1.0, 0.0],
+            uv: [
+                (0.5 + 0.5 * dx / half) as f32,
+                (0.5 + 0.5 * dz / half) as f32,
+            ],
+        };
+        glb::Mesh {
+            name: "ground".into(),
+            vertices: vec![
+                corner(-half, -half),
+                corner(-half, half),
+                corner(half, half),
+                corner(half, -half),
+            ],
+            primitives: vec![glb::Primitive {
+                indices: vec![0, 1, 2, 0, 2, 3],
+                material: GROUND_MATERIAL,
+            }],
         }
     }
 

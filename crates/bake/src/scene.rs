@@ -23,6 +23,10 @@ pub struct Scene {
     pub charges: Vec<ChargeSpec>,
     /// The objects.
     pub objects: Vec<ObjectSpec>,
+    /// The ground: a horizontal plane things land on (`[ground]`), drawn in the glTF as a
+    /// floor. `None`: no ground.
+    #[serde(default)]
+    pub ground: Option<GroundSpec>,
     /// Simulation settings.
     #[serde(default)]
     pub simulation: SimulationSpec,
@@ -309,10 +313,18 @@ impl FractureSpec {
 pub struct SimulationSpec {
     /// Time step during the loading phase, s. Default 2e-5.
     pub dt: f64,
-    /// Time step once every body is ballistic, s. Default 1e-3.
+    /// Time step once every body is ballistic, s, without contacts. Default 1e-3.
     pub ballistic_dt: f64,
-    /// Animation length, s. Default 1.0.
-    pub duration: f64,
+    /// Time step of the contact solver once every body has finished loading, s. Default
+    /// 1/480: shards landing at 5 m/s then dip under 5 mm into the floor, at 1/240 up to 2 cm
+    /// (during loading the contacts run at `dt`).
+    pub contact_dt: f64,
+    /// What moving bodies collide with. Default [`Contacts::None`] for now (the contact
+    /// simulation is new; see [`Contacts`]).
+    pub contacts: Contacts,
+    /// Longest animation, s. With contacts the animation ends earlier, once every moving body
+    /// has come to rest. Default 5 with contacts, 1 without.
+    pub duration: Option<f64>,
     /// Gravity, m/s². Default `[0, -9.81, 0]`.
     pub gravity: [f64; 3],
     /// Air density, kg/m³. Default 1.225.
@@ -330,12 +342,66 @@ impl Default for SimulationSpec {
         Self {
             dt: 2e-5,
             ballistic_dt: 1e-3,
-            duration: 1.0,
+            contact_dt: 1.0 / 480.0,
+            contacts: Contacts::None,
+            duration: None,
             gravity: [0.0, -9.81, 0.0],
             air_density: 1.225,
             damping: 1.0,
             occlusion: true,
             seed: 1,
+        }
+    }
+}
+
+impl SimulationSpec {
+    /// The longest animation: `duration`, or its default (5 s with contacts, 1 s without).
+    pub fn max_duration(&self) -> f64 {
+        self.duration.unwrap_or(match self.contacts {
+            Contacts::None => 1.0,
+            Contacts::Full | Contacts::Ground => 5.0,
+        })
+    }
+}
+
+/// What the moving bodies collide with once the blast has set them moving (`[simulation]
+/// contacts`). The blast loading is the same in every mode.
+///
+/// The default is still `"none"`: with `"full"` the default window's shards land and pile up,
+/// but a few small ones keep rocking on the ground (rapier 0.36's contacts of thin prisms), so
+/// the animation runs to `duration` instead of ending at rest, and the bake takes about 9 s
+/// instead of 0.2 s. `crate::contacts` has the details.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Contacts {
+    /// Everything: the ground, the fixed objects and each other (rapier3d).
+    Full,
+    /// The ground only: bodies pass through the fixed objects and each other.
+    Ground,
+    /// Nothing: the paper's ballistic flight (blast-core's own integrator; the no_std
+    /// reference), through the ground too.
+    #[default]
+    None,
+}
+
+/// The ground (`[ground]`): the plane y = `height`, solid below.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct GroundSpec {
+    /// Height of the ground plane, m. Default 0.
+    pub height: f64,
+    /// Coulomb friction coefficient, in [0, 2]. Default 0.6.
+    pub friction: f64,
+    /// Restitution, in [0, 1]. Default 0.1.
+    pub restitution: f64,
+}
+
+impl Default for GroundSpec {
+    fn default() -> Self {
+        Self {
+            height: 0.0,
+            friction: 0.6,
+            restitution: 0.1,
         }
     }
 }
@@ -382,6 +448,10 @@ pub const BUILT_IN: &[(&str, &str)] = &[
         "brick-wall",
         "a wall of individual bricks blown apart, blast shadows on (the paper's Fig. 7)",
     ),
+    (
+        "window-landing",
+        "the window with contacts (rapier3d): the shards land on the floor, slide and pile up",
+    ),
 ];
 
 /// The TOML text of a built-in scene.
@@ -394,6 +464,7 @@ pub fn built_in_source(name: &str) -> Option<&'static str> {
         )),
         "brick-wall" => Some(include_str!("../../../assets/scenes/brick-wall.toml")),
         "two-charges" => Some(include_str!("../../../assets/scenes/two-charges.toml")),
+        "window-landing" => Some(include_str!("../../../assets/scenes/window-landing.toml")),
         _ => None,
     }
 }
@@ -632,10 +703,42 @@ impl LoadedScene {
         for (what, v) in [
             ("simulation.dt", sim.dt),
             ("simulation.ballistic_dt", sim.ballistic_dt),
-            ("simulation.duration", sim.duration),
+            ("simulation.contact_dt", sim.contact_dt),
+            ("simulation.duration", sim.max_duration()),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return self.fail(format!("{what} must be a finite number > 0 s, got {v}"));
+            }
+        }
+        if sim.contact_dt > 0.02 || sim.dt > sim.contact_dt {
+            return self.fail(format!(
+                "simulation.contact_dt must be in [simulation.dt, 0.02] s, got {}",
+                sim.contact_dt
+            ));
+        }
+        if let Some(g) = &s.ground {
+            if !g.height.is_finite() {
+                return self.fail(format!("ground.height must be finite, got {}", g.height));
+            }
+            if !(0.0..=2.0).contains(&g.friction) {
+                return self.fail(format!(
+                    "ground.friction must be in [0, 2], got {}",
+                    g.friction
+                ));
+            }
+            if !(0.0..=1.0).contains(&g.restitution) {
+                return self.fail(format!(
+                    "ground.restitution must be in [0, 1], got {}",
+                    g.restitution
+                ));
+            }
+            for (i, c) in s.charges.iter().enumerate() {
+                if c.position[1] < g.height {
+                    return self.fail(format!(
+                        "charges[{i}] is below the ground: position y = {} m, ground.height = {} m",
+                        c.position[1], g.height
+                    ));
+                }
             }
         }
         if sim.dt > sim.ballistic_dt {

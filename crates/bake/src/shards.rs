@@ -18,10 +18,11 @@
 use blast_core::body::Pose;
 use blast_core::curves::Charge;
 use blast_core::mesh::{MassProperties, Mesh};
+use fracture::convex::convex_pieces;
 use fracture::coupling::{self, CouplingParams, Material as FractureMaterial, Pane};
 use fracture::shatter::{ShatterParams, shatter};
 use fracture::{FractureParams, Outline};
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 
 use crate::error::BakeError;
 use crate::glb;
@@ -62,7 +63,16 @@ pub(crate) struct ShardBody {
     pub render: glb::Mesh,
     /// Area of the shard's front face, m².
     pub front_area: f64,
+    /// The shard's exact shape as convex prisms, in its frame: the corners of each convex
+    /// piece of its fragment (at most [`MAX_PIECE_CORNERS`] each), on both faces. The contacts'
+    /// collider.
+    pub pieces: Vec<Vec<DVec3>>,
 }
+
+/// The most corners of a convex piece of a shard's collider. Measured with rapier 0.36: prisms
+/// of six or more sides sink through its half-space ground and keep rocking, five corners dip
+/// 15 mm into it on impact, four 5.5 mm.
+pub(crate) const MAX_PIECE_CORNERS: usize = 4;
 
 /// One pane to fracture: where it is, what hits it, and how its shards are drawn.
 #[derive(Clone, Copy, Debug)]
@@ -289,14 +299,34 @@ pub(crate) fn fracture_pane(
             };
             let centre = shard.position.truncate();
             let position = job.pose.transform_point((centre - corner).extend(0.0));
-            ShardBody {
+            let h = 0.5 * thickness;
+            let pieces =
+                convex_pieces(&shard.fragment.polygon, &shard.triangles, MAX_PIECE_CORNERS)
+                    .map_err(|e| BakeError::Collider {
+                        scene: scene.clone(),
+                        at: format!("object '{name}' shard {k}"),
+                        reason: e.to_string(),
+                    })?
+                    .iter()
+                    .map(|piece| {
+                        piece
+                            .iter()
+                            .flat_map(|&i| {
+                                let p = shard.fragment.polygon[i as usize] - centre;
+                                [DVec3::new(p.x, p.y, h), DVec3::new(p.x, p.y, -h)]
+                            })
+                            .collect()
+                    })
+                    .collect();
+            Ok(ShardBody {
                 mesh: shard.prism,
                 mass: shard.mass,
                 pose: Pose::new(position, job.pose.rotation),
                 render,
                 front_area: shard.fragment.area,
-            }
+                pieces,
+            })
         })
-        .collect();
+        .collect::<Result<Vec<_>, BakeError>>()?;
     Ok((report, Some(shards)))
 }

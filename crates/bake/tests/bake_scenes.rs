@@ -129,7 +129,17 @@ fn every_built_in_scene_bakes_to_a_file_an_independent_reader_accepts() {
         .unwrap();
         let glb = std::fs::read(&report.files[0]).unwrap();
         let g = gltf::Gltf::from_slice(&glb).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert_eq!(g.nodes().count(), report.baked.bodies.len(), "{name}");
+        // One node per body, and the floor where the scene has a ground.
+        let floor = usize::from(scene.scene.ground.is_some());
+        assert_eq!(
+            g.nodes().count(),
+            report.baked.bodies.len() + floor,
+            "{name}"
+        );
+        if floor == 1 {
+            let ground = g.nodes().last().unwrap();
+            assert_eq!(ground.name(), Some("ground"), "{name}");
+        }
         let anim = g.animations().next().expect("one animation");
         let moving = report.baked.bodies.iter().filter(|b| !b.fixed).count();
         assert_eq!(
@@ -216,7 +226,7 @@ fn same_scene_and_seed_give_the_same_bytes() {
     );
 }
 
-const GOLDEN_WINDOW_DIGEST: u64 = 0xda2c_551e_651a_1782;
+const GOLDEN_WINDOW_DIGEST: u64 = 0x00a0_a544_9bb9_8946;
 
 fn bake_cli(dir: &Path, args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_bake"))
@@ -268,7 +278,34 @@ fn bad_input_exits_2_with_one_line_and_writes_nothing() {
         )
         .unwrap();
     }
+    for (file, table) in [
+        ("ground-friction.toml", "[ground]\nfriction = 2.5\n"),
+        ("ground-restitution.toml", "[ground]\nrestitution = -0.1\n"),
+        ("ground-above-charge.toml", "[ground]\nheight = 1.5\n"),
+        (
+            "contact-dt.toml",
+            "[simulation]\ncontacts = 'full'\ncontact_dt = 0.5\n",
+        ),
+        ("contacts-kind.toml", "[simulation]\ncontacts = 'some'\n"),
+    ] {
+        std::fs::write(
+            d.join(file),
+            format!("[[charges]]\nposition = [0.0, 1.0, 3.0]\nmass = 1.0\n{PANE}{table}"),
+        )
+        .unwrap();
+    }
     let cases: &[(&[&str], &str)] = &[
+        (&["--scene", "ground-friction.toml"], "ground.friction"),
+        (
+            &["--scene", "ground-restitution.toml"],
+            "ground.restitution",
+        ),
+        (
+            &["--scene", "ground-above-charge.toml"],
+            "charges[0] is below the ground",
+        ),
+        (&["--scene", "contact-dt.toml"], "simulation.contact_dt"),
+        (&["--scene", "contacts-kind.toml"], "contacts"),
         (&["--scene", "no-such-scene"], "unknown scene"),
         (&["--scene", "missing.toml"], "missing.toml"),
         (&["--scene", "unknown-field.toml"], "yield"),

@@ -331,12 +331,24 @@ impl World {
         })
     }
 
-    /// Advances the world by `dt` seconds.
+    /// Advances the blast by `dt` seconds without moving any body: for an engine that integrates
+    /// the bodies itself (with contacts, say). Every charge that has gone off strikes and
+    /// integrates its panels at the bodies' current poses, exactly as in [`Self::step`]; the
+    /// returned slice holds each body's impulse and angular impulse for the step (zero for a
+    /// body not loaded in it), in body order, for the engine to apply. Before each call, give
+    /// the world the engine's poses with [`RigidBody::set_pose`] (through [`Self::body_mut`]).
     ///
     /// # Errors
     /// [`BlastError::InvalidParameter`] for a `dt` that is not finite and > 0.
-    pub fn step(&mut self, dt: f64) -> Result<(), BlastError> {
+    pub fn step_loading(&mut self, dt: f64) -> Result<&[BodyLoad], BlastError> {
         let dt = crate::error::positive("dt_s", dt)?;
+        self.advance_loading(dt)?;
+        Ok(&self.body_loads)
+    }
+
+    /// The loading half of a step: the loaders at the bodies' poses, the loads summed per body
+    /// into `body_loads`, the received impulses, the clock.
+    fn advance_loading(&mut self, dt: f64) -> Result<(), BlastError> {
         let t0 = self.time;
         let t1 = t0 + dt;
         self.poses.clear();
@@ -367,12 +379,25 @@ impl World {
             }
         }
         self.time = t1;
+        for (received, load) in self.received.iter_mut().zip(&self.body_loads) {
+            received.linear += load.impulse;
+            received.angular += load.angular_impulse;
+        }
+        Ok(())
+    }
+
+    /// Advances the world by `dt` seconds.
+    ///
+    /// # Errors
+    /// [`BlastError::InvalidParameter`] for a `dt` that is not finite and > 0.
+    pub fn step(&mut self, dt: f64) -> Result<(), BlastError> {
+        let dt = crate::error::positive("dt_s", dt)?;
+        let t0 = self.time;
+        self.advance_loading(dt)?;
         let p = &self.params;
         for (i, body) in self.bodies.iter_mut().enumerate() {
             let load = self.body_loads[i];
             let handle = self.handles[i];
-            self.received[i].linear += load.impulse;
-            self.received[i].angular += load.angular_impulse;
             if self.fixed[i] {
                 continue;
             }
@@ -678,6 +703,38 @@ mod tests {
         assert!(r.linear.z > 0.0);
         assert!(w.loading_finished_at(id).unwrap().unwrap() <= w.time());
         assert!(w.body(5).is_err());
+    }
+
+    /// An engine that integrates the body itself (here: constant velocity between steps, the
+    /// impulses applied at the start of each) gets, through `step_loading`, the impulses the
+    /// built-in integrator gets; the slice it returns adds up to the received impulse.
+    #[test]
+    fn step_loading_drives_an_external_integrator() {
+        let mut params = SimParams::DEFAULT;
+        params.gravity = DVec3::ZERO;
+        let (mut built_in, id) = pane_world(params);
+        let (mut external, _) = pane_world(params);
+        assert!(external.step_loading(0.0).is_err());
+        let dt = 1e-5;
+        let mut sum = DVec3::ZERO;
+        while !built_in.all_loaded() {
+            built_in.step(dt).unwrap();
+            let load = external.step_loading(dt).unwrap()[id];
+            sum += load.impulse;
+            let body = external.body_mut(id).unwrap();
+            body.apply_impulse(load.impulse, load.angular_impulse);
+            let pose = body.pose();
+            let v = body.linear_velocity();
+            body.set_pose(Pose::new(pose.position + v * dt, pose.rotation));
+        }
+        assert!(external.all_loaded() && external.time() == built_in.time());
+        let a = built_in.received_impulse(id).unwrap().linear;
+        let b = external.received_impulse(id).unwrap().linear;
+        assert_eq!(b, sum);
+        assert!(
+            a.z > 0.0 && (a - b).length() <= 1e-6 * a.length(),
+            "{a} vs {b}"
+        );
     }
 
     #[test]

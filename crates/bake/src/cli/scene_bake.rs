@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use crate::error::BakeError;
 use crate::pipeline::{self, Overrides};
-use crate::scene::{BUILT_IN, LoadedScene};
+use crate::scene::{BUILT_IN, Contacts, LoadedScene};
 use crate::sheet::{GPU_BAKE_COMMAND, SheetRenderer, SheetRequest, View};
 
 /// Options of the scene bake.
@@ -213,6 +213,28 @@ impl BakeArgs {
         )?;
         if let Some((name, speed)) = b.fastest() {
             writeln!(out, "  fastest after loading: {name} at {speed:.2} m/s")?;
+        }
+        match (b.scene.scene.simulation.contacts, b.rest_time) {
+            (Contacts::None, _) => writeln!(out, "  contacts: none (ballistic flight)")?,
+            (c, Some(t)) => writeln!(
+                out,
+                "  contacts: {}; everything at rest after {t:.2} s",
+                if c == Contacts::Full {
+                    "full"
+                } else {
+                    "ground"
+                }
+            )?,
+            (c, None) => writeln!(
+                out,
+                "  contacts: {}; still moving at the end ({:.2} s)",
+                if c == Contacts::Full {
+                    "full"
+                } else {
+                    "ground"
+                },
+                b.times.last().copied().unwrap_or(0.0)
+            )?,
         }
         Ok(())
     }

@@ -102,6 +102,7 @@ impl BlastMode {
                 detonation_time: 0.0,
             }],
             objects: vec![object],
+            ground: Some(bake::scene::GroundSpec::default()),
             simulation: SimulationSpec::default(),
             output: OutputSpec::default(),
         };

@@ -1,0 +1,486 @@
+//! Contacts: the rigid-body solver (rapier3d) that moves every body once the blast has set it
+//! moving, so that shards and bricks land, pile up and come to rest (`[simulation] contacts`).
+//!
+//! The blast loading is the paper's, unchanged: blast-core's [`World`] keeps the charges'
+//! fronts, the event queue of panels and the exact per-step pulse integration
+//! ([`World::step_loading`]). Every loading step it takes the bodies' poses from rapier, and
+//! the impulse and angular impulse each body received in the step go into its rapier body.
+//! Rapier integrates everything: gravity, contacts, friction. A body that touches nothing
+//! therefore gets the impulses of `contacts = "none"`, to the difference between the two
+//! integrators over the loading phase (a few milliseconds).
+//!
+//! What collides, and as what:
+//! - the ground (`[ground]`): a half-space, so nothing tunnels through it;
+//! - fixed objects: static colliders (boxes as cuboids, meshes as triangle meshes);
+//! - bricks, boxes and whole panes: cuboids; glTF meshes: their convex hull (a mesh that is
+//!   far from convex collides as its hull: its volume is larger);
+//! - shards: their exact shape, a compound of convex prisms, the fragment's convex pieces of
+//!   at most four corners each (Hertel–Mehlhorn on its triangulation, [`fracture::convex`]).
+//!
+//! Shards of one pane start edge to edge. A pair of them whose bounding boxes overlap at the
+//! start does not collide until the boxes have separated once (a contact hook), so the first
+//! contact adds no energy; pairs that were apart at the start collide from the start.
+//! `contacts = "ground"` keeps only the ground.
+//!
+//! Bodies are asleep until the blast first loads them (the built-in world's
+//! `hold_until_struck`): a wall of loose bricks stands until the front arrives, a pane stays in
+//! its frame. Rapier wakes a sleeping body that something awake touches.
+//!
+//! Fast, thin shards and the frame: rapier's speculative contacts (soft CCD) look ahead by the
+//! distance the body covers in a step.
+
+use std::collections::HashSet;
+
+use blast_core::body::Pose;
+use blast_core::sim::World;
+use glam::{DQuat, DVec3};
+use rapier3d_f64::prelude::*;
+
+use crate::error::BakeError;
+use crate::scene::{Contacts, GroundSpec};
+
+/// Friction of every moving body and fixed object (rapier averages the two of a pair).
+pub const BODY_FRICTION: f64 = 0.5;
+/// Restitution of every moving body and fixed object.
+pub const BODY_RESTITUTION: f64 = 0.1;
+/// Angular damping of a moving body while it touches something, 1/s: rolling resistance.
+pub const ROLLING_DAMPING: f64 = 5.0;
+/// A body is at rest below this speed, m/s (or once rapier has put it to sleep).
+pub const REST_SPEED: f64 = 0.01;
+
+/// Rapier's length unit, m (see [`ContactWorld::new`]).
+const LENGTH_UNIT: f64 = 0.1;
+/// How far ahead contacts are predicted, m.
+const PREDICTION: f64 = 0.01;
+/// Every collider's contact skin, m: contacts start this far out, which keeps thin prisms from
+/// sinking into the ground. Resting shards float this far above it.
+pub const CONTACT_SKIN: f64 = 1e-3;
+/// A shard whose box (in the pane's plane) is smaller than this collides as that box, m²:
+/// rapier 0.36 cannot rest prisms this small on a half-space (they spin up and sink in),
+/// while a cuboid rests. Its mass properties stay the exact ones.
+pub const SLIVER_AREA: f64 = 1e-4;
+
+/// The corners' bounding box, in the body frame.
+fn bounds(pieces: &[Vec<DVec3>]) -> (DVec3, DVec3) {
+    pieces.iter().flatten().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    )
+}
+
+/// Whether a shard is a sliver (see [`SLIVER_AREA`]).
+fn is_sliver(pieces: &[Vec<DVec3>]) -> bool {
+    let (lo, hi) = bounds(pieces);
+    (hi.x - lo.x) * (hi.y - lo.y) < SLIVER_AREA
+}
+
+/// A body's collider, in its own frame.
+#[derive(Clone, Debug)]
+pub(crate) enum Shape {
+    /// A box: its centre and half extents.
+    Cuboid {
+        /// Centre, body frame.
+        centre: DVec3,
+        /// Half extents.
+        half: DVec3,
+    },
+    /// Convex pieces, each given by its corners.
+    Pieces(Vec<Vec<DVec3>>),
+    /// The convex hull of these points.
+    Hull(Vec<DVec3>),
+    /// A triangle mesh (fixed objects only).
+    TriMesh(Vec<DVec3>, Vec<[u32; 3]>),
+}
+
+/// What the contact world needs of one baked body.
+#[derive(Clone, Debug)]
+pub(crate) struct BodySetup {
+    /// Its collider.
+    pub shape: Shape,
+    /// The pane it is a shard of (its index among the fractured panes).
+    pub pane: Option<u32>,
+    /// Fixed.
+    pub fixed: bool,
+    /// Index in the blast [`World`].
+    pub world_index: usize,
+    /// Name, for messages.
+    pub name: String,
+}
+
+/// Collision groups: the ground, fixed objects, moving bodies.
+const GROUND: Group = Group::GROUP_1;
+const FIXED: Group = Group::GROUP_2;
+const MOVING: Group = Group::GROUP_3;
+
+/// Same-pane shard pairs still held apart (see the module docs), by baked body index.
+struct HeldApart<'a>(&'a HashSet<(u32, u32)>);
+
+impl PhysicsHooks for HeldApart<'_> {
+    fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
+        let a = context.colliders[context.collider1].user_data;
+        let b = context.colliders[context.collider2].user_data;
+        // user_data: body index + 1 for shards, 0 for everything else.
+        if a != 0 && b != 0 {
+            let (a, b) = ((a - 1) as u32, (b - 1) as u32);
+            if self.0.contains(&(a.min(b), a.max(b))) {
+                return None;
+            }
+        }
+        Some(SolverFlags::COMPUTE_RIGID_IMPULSES)
+    }
+}
+
+fn to_rapier(v: DVec3) -> Vector {
+    Vector::from_array(v.to_array())
+}
+
+fn from_rapier(v: Vector) -> DVec3 {
+    DVec3::from_array(v.to_array())
+}
+
+/// The pose of a rapier body in blast-core's types.
+fn pose_of(body: &RigidBody) -> Pose {
+    Pose::new(
+        from_rapier(body.translation()),
+        DQuat::from_array(body.rotation().to_array()),
+    )
+}
+
+/// The contact simulation of a bake.
+pub(crate) struct ContactWorld {
+    physics: PhysicsWorld,
+    /// Rapier body of each baked body.
+    handles: Vec<RigidBodyHandle>,
+    setups: Vec<BodySetup>,
+    held: HashSet<(u32, u32)>,
+    time: f64,
+    steps: u64,
+}
+
+impl std::fmt::Debug for ContactWorld {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ContactWorld")
+            .field("bodies", &self.handles.len())
+            .field("held_pairs", &self.held.len())
+            .field("time", &self.time)
+            .finish_non_exhaustive()
+    }
+}
+
+impl ContactWorld {
+    /// Builds the rapier world: one body per baked body at its pose in `world`, with the mass
+    /// properties `world` has for it.
+    pub(crate) fn new(
+        scene: &str,
+        world: &World,
+        setups: Vec<BodySetup>,
+        ground: Option<&GroundSpec>,
+        contacts: Contacts,
+    ) -> Result<Self, BakeError> {
+        let gravity = world.params().gravity;
+        let mut physics = PhysicsWorld {
+            gravity: to_rapier(gravity),
+            ..PhysicsWorld::default()
+        };
+        // Shards are millimetres thick and centimetres across: rapier's tolerances (allowed
+        // penetration, prediction distance, sleep speed) scaled to 10 cm, not 1 m.
+        physics.integration_parameters.length_unit = LENGTH_UNIT;
+        // Speculative contacts 1 cm ahead: a shard landing at 5 m/s covers 1 cm per step of
+        // 1/480 s, so it meets the floor's contact before it is in the floor.
+        physics
+            .integration_parameters
+            .normalized_prediction_distance = PREDICTION / LENGTH_UNIT;
+        let moving_filter = match contacts {
+            Contacts::Full => GROUND | FIXED | MOVING,
+            Contacts::Ground | Contacts::None => GROUND,
+        };
+        if let Some(g) = ground {
+            physics.insert(
+                RigidBodyBuilder::fixed().translation(Vector::new(0.0, g.height, 0.0)),
+                ColliderBuilder::new(SharedShape::halfspace(Vector::Y))
+                    .friction(g.friction)
+                    .restitution(g.restitution)
+                    .collision_groups(InteractionGroups::new(
+                        GROUND,
+                        MOVING,
+                        InteractionTestMode::And,
+                    )),
+            );
+        }
+        let mut handles = Vec::with_capacity(setups.len());
+        for (index, setup) in setups.iter().enumerate() {
+            let body = world
+                .body(setup.world_index)
+                .map_err(|e| BakeError::blast(scene, "simulation", e))?;
+            let pose = body.pose();
+            let fail = |reason: &str| BakeError::Collider {
+                scene: scene.into(),
+                at: setup.name.clone(),
+                reason: reason.into(),
+            };
+            let shape = match &setup.shape {
+                Shape::Cuboid { centre, half } => {
+                    let cuboid = SharedShape::cuboid(half.x, half.y, half.z);
+                    if *centre == DVec3::ZERO {
+                        cuboid
+                    } else {
+                        SharedShape::compound(vec![(
+                            rapier3d_f64::math::Pose::from_translation(to_rapier(*centre)),
+                            cuboid,
+                        )])
+                    }
+                }
+                Shape::Pieces(pieces) if is_sliver(pieces) => {
+                    let (lo, hi) = bounds(pieces);
+                    let half = 0.5 * (hi - lo);
+                    SharedShape::compound(vec![(
+                        rapier3d_f64::math::Pose::from_translation(to_rapier(0.5 * (lo + hi))),
+                        SharedShape::cuboid(half.x, half.y, half.z),
+                    )])
+                }
+                Shape::Pieces(pieces) => {
+                    let mut parts = Vec::with_capacity(pieces.len());
+                    for piece in pieces {
+                        let points: Vec<Vector> = piece.iter().map(|&p| to_rapier(p)).collect();
+                        let hull = SharedShape::convex_hull(&points)
+                            .ok_or_else(|| fail("a convex piece has no hull"))?;
+                        parts.push((rapier3d_f64::math::Pose::IDENTITY, hull));
+                    }
+                    if parts.is_empty() {
+                        return Err(fail("no convex pieces"));
+                    }
+                    SharedShape::compound(parts)
+                }
+                Shape::Hull(points) => {
+                    let points: Vec<Vector> = points.iter().map(|&p| to_rapier(p)).collect();
+                    SharedShape::convex_hull(&points)
+                        .ok_or_else(|| fail("its vertices have no convex hull"))?
+                }
+                Shape::TriMesh(vertices, triangles) => SharedShape::trimesh(
+                    vertices.iter().map(|&p| to_rapier(p)).collect(),
+                    triangles.clone(),
+                )
+                .map_err(|e| fail(&e.to_string()))?,
+            };
+            let builder = if setup.fixed {
+                RigidBodyBuilder::fixed()
+            } else {
+                // Asleep until the blast first loads it (or something awake touches it).
+                RigidBodyBuilder::dynamic()
+                    .sleeping(true)
+                    .soft_ccd_prediction(0.05)
+            };
+            let builder = builder
+                .translation(to_rapier(pose.position))
+                .rotation(to_rapier(pose.rotation.to_scaled_axis()));
+            let mut collider = ColliderBuilder::new(shape)
+                .contact_skin(CONTACT_SKIN)
+                .friction(BODY_FRICTION)
+                .restitution(BODY_RESTITUTION);
+            if setup.fixed {
+                collider = collider.collision_groups(InteractionGroups::new(
+                    FIXED,
+                    MOVING,
+                    InteractionTestMode::And,
+                ));
+            } else {
+                let m = body.mass_properties();
+                collider = collider
+                    .mass_properties(MassProperties::with_inertia_matrix(
+                        to_rapier(m.center_of_mass),
+                        m.mass,
+                        Matrix::from_cols_array(&m.inertia.to_cols_array()),
+                    ))
+                    .collision_groups(InteractionGroups::new(
+                        MOVING,
+                        moving_filter,
+                        InteractionTestMode::And,
+                    ));
+                if setup.pane.is_some() {
+                    collider = collider
+                        .user_data(index as u128 + 1)
+                        .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS);
+                }
+            }
+            handles.push(physics.insert(builder, collider).0);
+        }
+        let mut this = Self {
+            physics,
+            handles,
+            setups,
+            held: HashSet::new(),
+            time: 0.0,
+            steps: 0,
+        };
+        this.hold_touching_shards();
+        Ok(this)
+    }
+
+    /// The world bounding box of body `i`'s colliders.
+    fn aabb(&self, i: usize) -> Option<rapier3d_f64::parry::bounding_volume::Aabb> {
+        let body = &self.physics.bodies[self.handles[i]];
+        let c = body.colliders().first()?;
+        Some(self.physics.colliders[*c].compute_aabb())
+    }
+
+    /// Records the same-pane shard pairs whose boxes overlap (within 1 mm) at the start.
+    fn hold_touching_shards(&mut self) {
+        let mut by_pane: Vec<(u32, usize)> = self
+            .setups
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| s.pane.map(|p| (p, i)))
+            .collect();
+        by_pane.sort_unstable();
+        let boxes: Vec<_> = by_pane
+            .iter()
+            .map(|&(_, i)| self.aabb(i).map(|b| b.loosened(1e-3)))
+            .collect();
+        for a in 0..by_pane.len() {
+            for b in a + 1..by_pane.len() {
+                if by_pane[a].0 != by_pane[b].0 {
+                    break;
+                }
+                if let (Some(x), Some(y)) = (&boxes[a], &boxes[b])
+                    && x.intersects(y)
+                {
+                    let (i, j) = (by_pane[a].1 as u32, by_pane[b].1 as u32);
+                    self.held.insert((i.min(j), i.max(j)));
+                }
+            }
+        }
+    }
+
+    /// Releases the held pairs whose boxes no longer overlap.
+    fn release_separated(&mut self) {
+        if self.held.is_empty() {
+            return;
+        }
+        let mut released = Vec::new();
+        for &(i, j) in &self.held {
+            if let (Some(a), Some(b)) = (self.aabb(i as usize), self.aabb(j as usize))
+                && !a.intersects(&b)
+            {
+                released.push((i, j));
+            }
+        }
+        for pair in released {
+            self.held.remove(&pair);
+        }
+    }
+
+    /// One step of `dt`: while `world` is still loading, its loads for the step at rapier's
+    /// poses go into the rapier bodies first.
+    pub(crate) fn step(
+        &mut self,
+        scene: &str,
+        world: &mut World,
+        dt: f64,
+        loading: bool,
+    ) -> Result<(), BakeError> {
+        if loading {
+            for (setup, &h) in self.setups.iter().zip(&self.handles) {
+                if setup.fixed {
+                    continue;
+                }
+                let pose = pose_of(&self.physics.bodies[h]);
+                let target = world
+                    .body_mut(setup.world_index)
+                    .map_err(|e| BakeError::blast(scene, "simulation", e))?;
+                target.set_pose(pose);
+            }
+            let loads = world
+                .step_loading(dt)
+                .map_err(|e| BakeError::blast(scene, "simulation", e))?;
+            for (setup, &h) in self.setups.iter().zip(&self.handles) {
+                let load = loads[setup.world_index];
+                if setup.fixed
+                    || (load.impulse == DVec3::ZERO && load.angular_impulse == DVec3::ZERO)
+                {
+                    continue;
+                }
+                let body = &mut self.physics.bodies[h];
+                body.apply_impulse(to_rapier(load.impulse), true);
+                body.apply_torque_impulse(to_rapier(load.angular_impulse), true);
+            }
+        }
+        self.physics.integration_parameters.dt = dt;
+        self.physics.step_with_events(&HeldApart(&self.held), &());
+        self.time += dt;
+        self.steps += 1;
+        if self.steps.is_multiple_of(8) {
+            self.release_separated();
+        }
+        Ok(())
+    }
+
+    /// Rolling resistance, which rapier lacks: a moving body in contact with anything gets
+    /// angular damping [`ROLLING_DAMPING`], a body in flight none. Called once per sample.
+    pub(crate) fn update_rolling(&mut self) {
+        let rolling = ROLLING_DAMPING;
+        for (i, s) in self.setups.iter().enumerate() {
+            if s.fixed {
+                continue;
+            }
+            let h = self.handles[i];
+            let touching = self.physics.bodies[h].colliders().iter().any(|&c| {
+                self.physics
+                    .narrow_phase
+                    .contact_pairs_with(c)
+                    .any(|p| p.has_any_active_contact())
+            });
+            let body = &mut self.physics.bodies[h];
+            let d = if touching { rolling } else { 0.0 };
+            if body.angular_damping() != d {
+                body.set_angular_damping(d);
+            }
+        }
+    }
+
+    /// Pose of baked body `i`.
+    pub(crate) fn pose(&self, i: usize) -> Pose {
+        pose_of(&self.physics.bodies[self.handles[i]])
+    }
+
+    /// Linear velocity of baked body `i` (its centre of mass), m/s.
+    pub(crate) fn velocity(&self, i: usize) -> DVec3 {
+        from_rapier(self.physics.bodies[self.handles[i]].linvel())
+    }
+
+    /// Kinetic plus gravitational potential energy of the moving bodies, J (potential from
+    /// the ground's height, or y = 0 without one).
+    pub(crate) fn energy(&self, ground: f64) -> f64 {
+        let g = self.physics.gravity;
+        let dt = self.physics.integration_parameters.dt;
+        self.setups
+            .iter()
+            .zip(&self.handles)
+            .filter(|(s, _)| !s.fixed)
+            .map(|(_, &h)| {
+                let b = &self.physics.bodies[h];
+                b.kinetic_energy() + b.gravitational_potential_energy(dt, g)
+                    - b.mass() * (-g.y) * ground
+            })
+            .sum()
+    }
+
+    /// Whether every moving body is asleep or its centre of mass moves slower than
+    /// [`REST_SPEED`].
+    pub(crate) fn all_slow(&self) -> bool {
+        self.setups.iter().enumerate().all(|(i, s)| {
+            if s.fixed {
+                return true;
+            }
+            let body = &self.physics.bodies[self.handles[i]];
+            if body.is_sleeping() {
+                return true;
+            }
+            from_rapier(body.linvel()).length() < REST_SPEED
+        })
+    }
+
+    /// Same-pane shard pairs still held apart.
+    pub(crate) fn held_pairs(&self) -> usize {
+        self.held.len()
+    }
+}
