@@ -2,32 +2,48 @@
 //! moving, so that shards and bricks land, pile up and come to rest (`[simulation] contacts`).
 //!
 //! The blast loading is the paper's, unchanged: blast-core's [`World`] keeps the charges'
-//! fronts, the event queue of panels and the exact per-step pulse integration
-//! ([`World::step_loading`]). Every loading step it takes the bodies' poses from rapier, and
-//! the impulse and angular impulse each body received in the step go into its rapier body.
-//! Rapier integrates everything: gravity, contacts, friction. A body that touches nothing
-//! therefore gets the impulses of `contacts = "none"`, to the difference between the two
-//! integrators over the loading phase (a few milliseconds).
+//! fronts, the event queue of panels and the exact per-step pulse integration.
+//! - When nothing moving touches the ground or another moving body at the start (a pane in
+//!   its frame), the loading runs in the world's own integrator, exactly as with
+//!   `contacts = "none"`, and rapier takes every body over (pose and velocities) when the last
+//!   pulse has ended: a shard leaves the blast with its ballistic velocity, bit for bit.
+//! - Otherwise (a stacked wall, bricks on the ground) rapier integrates during the loading too:
+//!   each loading step the world computes the loads at rapier's poses
+//!   ([`World::step_loading`]) and each body's impulse and angular impulse go into its rapier
+//!   body before rapier's step.
 //!
 //! What collides, and as what:
 //! - the ground (`[ground]`): a half-space, so nothing tunnels through it;
 //! - fixed objects: static colliders (boxes as cuboids, meshes as triangle meshes);
 //! - bricks, boxes and whole panes: cuboids; glTF meshes: their convex hull (a mesh that is
-//!   far from convex collides as its hull: its volume is larger);
+//!   far from convex collides as its hull, which is larger);
 //! - shards: their exact shape, a compound of convex prisms, the fragment's convex pieces of
-//!   at most four corners each (Hertel–Mehlhorn on its triangulation, [`fracture::convex`]).
+//!   at most four corners each (Hertel–Mehlhorn on its triangulation, [`fracture::convex`]);
+//!   slivers under [`SLIVER_AREA`] as their box.
 //!
-//! Shards of one pane start edge to edge. A pair of them whose bounding boxes overlap at the
-//! start does not collide until the boxes have separated once (a contact hook), so the first
-//! contact adds no energy; pairs that were apart at the start collide from the start.
-//! `contacts = "ground"` keeps only the ground.
+//! Shards of one pane start edge to edge. A pair of them whose boxes come within the contact
+//! distance of each other at the start does not collide until the boxes have separated once
+//! (a contact hook), so the first contact adds no energy; the other pairs collide from the
+//! start. `contacts = "ground"` keeps only the ground.
 //!
 //! Bodies are asleep until the blast first loads them (the built-in world's
 //! `hold_until_struck`): a wall of loose bricks stands until the front arrives, a pane stays in
 //! its frame. Rapier wakes a sleeping body that something awake touches.
 //!
-//! Fast, thin shards and the frame: rapier's speculative contacts (soft CCD) look ahead by the
-//! distance the body covers in a step.
+//! Rapier's settings, each measured on `window-landing`:
+//! - length unit 0.1 m (its tolerances fit shards millimetres thick);
+//! - contacts predicted 1 cm ahead, at steps of `contact_dt` (1/480 s): a shard landing at
+//!   5 m/s dips at most 7 mm into the floor (2 cm at 1/240 s);
+//! - no swept CCD: rapier 0.36's sweeps recompute each piece's mass properties and took 40 %
+//!   of the run, and the half-space ground cannot be tunnelled through;
+//! - rolling resistance, which rapier lacks: angular damping [`ROLLING_DAMPING`] while a body
+//!   touches anything;
+//! - a body touching something whose centre stays under [`SETTLE_SPEED`] for [`SETTLE_TIME`]
+//!   is frozen (made fixed): nothing moves it again. Without this a few small shards keep
+//!   turning on the spot for ever and the animation never ends.
+//!
+//! The animation ends when every moving body is frozen, asleep or slower than [`REST_SPEED`]
+//! for a quarter of a second, at most at `duration`.
 
 use std::collections::HashSet;
 
@@ -45,6 +61,12 @@ pub const BODY_FRICTION: f64 = 0.5;
 pub const BODY_RESTITUTION: f64 = 0.1;
 /// Angular damping of a moving body while it touches something, 1/s: rolling resistance.
 pub const ROLLING_DAMPING: f64 = 5.0;
+/// A body touching something whose centre stays slower than this for [`SETTLE_TIME`] is
+/// frozen, m/s. Twice [`REST_SPEED`]: rapier leaves a few small shards lying flat turning on
+/// the spot at a few rad/s, their centres wandering at about 1 cm/s.
+pub const SETTLE_SPEED: f64 = 0.02;
+/// How long a body must stay slow while touching something before it is frozen, s.
+pub const SETTLE_TIME: f64 = 0.25;
 /// A body is at rest below this speed, m/s (or once rapier has put it to sleep).
 pub const REST_SPEED: f64 = 0.01;
 
@@ -155,6 +177,12 @@ pub(crate) struct ContactWorld {
     held: HashSet<(u32, u32)>,
     time: f64,
     steps: u64,
+    /// How long each body has been settling (slow and touching something), s.
+    settling: Vec<f64>,
+    /// Bodies frozen in place once settled.
+    frozen: Vec<bool>,
+    /// Mass and body-frame centre of mass of each body (rapier gives a fixed body none).
+    masses: Vec<(f64, DVec3)>,
 }
 
 impl std::fmt::Debug for ContactWorld {
@@ -190,6 +218,10 @@ impl ContactWorld {
         physics
             .integration_parameters
             .normalized_prediction_distance = PREDICTION / LENGTH_UNIT;
+        // No sweeps (rapier's CCD recomputes each convex piece's mass properties per sweep and
+        // took 40 % of the run): the ground is a half-space nothing tunnels through, and the
+        // speculative contacts above catch the frame, the wall and the other shards.
+        physics.integration_parameters.max_ccd_substeps = 0;
         let moving_filter = match contacts {
             Contacts::Full => GROUND | FIXED | MOVING,
             Contacts::Ground | Contacts::None => GROUND,
@@ -208,11 +240,14 @@ impl ContactWorld {
             );
         }
         let mut handles = Vec::with_capacity(setups.len());
+        let mut masses = Vec::with_capacity(setups.len());
         for (index, setup) in setups.iter().enumerate() {
             let body = world
                 .body(setup.world_index)
                 .map_err(|e| BakeError::blast(scene, "simulation", e))?;
             let pose = body.pose();
+            let m = body.mass_properties();
+            masses.push((m.mass, m.center_of_mass));
             let fail = |reason: &str| BakeError::Collider {
                 scene: scene.into(),
                 at: setup.name.clone(),
@@ -266,9 +301,7 @@ impl ContactWorld {
                 RigidBodyBuilder::fixed()
             } else {
                 // Asleep until the blast first loads it (or something awake touches it).
-                RigidBodyBuilder::dynamic()
-                    .sleeping(true)
-                    .soft_ccd_prediction(0.05)
+                RigidBodyBuilder::dynamic().sleeping(true)
             };
             let builder = builder
                 .translation(to_rapier(pose.position))
@@ -304,6 +337,7 @@ impl ContactWorld {
             }
             handles.push(physics.insert(builder, collider).0);
         }
+        let n = setups.len();
         let mut this = Self {
             physics,
             handles,
@@ -311,6 +345,9 @@ impl ContactWorld {
             held: HashSet::new(),
             time: 0.0,
             steps: 0,
+            settling: vec![0.0; n],
+            frozen: vec![false; n],
+            masses,
         };
         this.hold_touching_shards();
         Ok(this)
@@ -323,7 +360,9 @@ impl ContactWorld {
         Some(self.physics.colliders[*c].compute_aabb())
     }
 
-    /// Records the same-pane shard pairs whose boxes overlap (within 1 mm) at the start.
+    /// Records the same-pane shard pairs whose boxes come within the contact prediction
+    /// distance and skin of each other (1 mm more) at the start: those rapier would give a
+    /// contact.
     fn hold_touching_shards(&mut self) {
         let mut by_pane: Vec<(u32, usize)> = self
             .setups
@@ -334,7 +373,10 @@ impl ContactWorld {
         by_pane.sort_unstable();
         let boxes: Vec<_> = by_pane
             .iter()
-            .map(|&(_, i)| self.aabb(i).map(|b| b.loosened(1e-3)))
+            .map(|&(_, i)| {
+                self.aabb(i)
+                    .map(|b| b.loosened(0.5 * (PREDICTION + CONTACT_SKIN) + 1e-3))
+            })
             .collect();
         for a in 0..by_pane.len() {
             for b in a + 1..by_pane.len() {
@@ -437,6 +479,96 @@ impl ContactWorld {
         }
     }
 
+    /// Whether any moving body touches the ground or another moving body (not a held pair) at
+    /// the start. If none does, the blast loading can run in blast-core's own integrator and
+    /// hand the bodies over when it ends ([`Self::take_over`]).
+    pub(crate) fn touching_at_start(&mut self) -> bool {
+        self.physics.detect_collisions(&HeldApart(&self.held), &());
+        let moving: HashSet<ColliderHandle> = self
+            .setups
+            .iter()
+            .zip(&self.handles)
+            .filter(|(s, _)| !s.fixed)
+            .flat_map(|(_, &h)| self.physics.bodies[h].colliders().to_vec())
+            .collect();
+        self.physics.narrow_phase.contact_pairs().any(|p| {
+            let (a, b) = (p.collider1, p.collider2);
+            let fixed_object = |c: ColliderHandle| {
+                let groups = self.physics.colliders[c].collision_groups();
+                groups.memberships == FIXED
+            };
+            (moving.contains(&a) || moving.contains(&b))
+                && !fixed_object(a)
+                && !fixed_object(b)
+                && p.has_any_active_contact()
+        })
+    }
+
+    /// Gives every moving rapier body the pose and velocities `world`'s body has, waking those
+    /// that move.
+    pub(crate) fn take_over(&mut self, scene: &str, world: &World) -> Result<(), BakeError> {
+        for (setup, &h) in self.setups.iter().zip(&self.handles) {
+            if setup.fixed {
+                continue;
+            }
+            let source = world
+                .body(setup.world_index)
+                .map_err(|e| BakeError::blast(scene, "simulation", e))?;
+            let pose = source.pose();
+            let (v, w) = (source.linear_velocity(), source.angular_velocity());
+            let body = &mut self.physics.bodies[h];
+            let moving = v != DVec3::ZERO || w != DVec3::ZERO;
+            let q = pose.rotation;
+            body.set_translation(to_rapier(pose.position), moving);
+            body.set_rotation(Rotation::from_xyzw(q.x, q.y, q.z, q.w), moving);
+            body.set_linvel(to_rapier(v), moving);
+            body.set_angvel(to_rapier(w), moving);
+        }
+        Ok(())
+    }
+
+    /// Freezes the bodies that have settled: touching something and the centre slower than
+    /// [`SETTLE_SPEED`], for [`SETTLE_TIME`] in a row (checked every `dt` of sampling). Spin is
+    /// not asked about: small shards lying flat keep turning slowly on the spot in rapier. A frozen body is fixed from then on: others land
+    /// on it, nothing moves it again.
+    pub(crate) fn settle(&mut self, dt: f64) {
+        for i in 0..self.setups.len() {
+            if self.setups[i].fixed || self.frozen[i] {
+                continue;
+            }
+            let h = self.handles[i];
+            let body = &self.physics.bodies[h];
+            if body.is_sleeping() {
+                self.settling[i] = 0.0;
+                continue;
+            }
+            let touching = body.colliders().iter().any(|&c| {
+                self.physics
+                    .narrow_phase
+                    .contact_pairs_with(c)
+                    .any(|p| p.has_any_active_contact())
+            });
+            let slow = from_rapier(body.linvel()).length() < SETTLE_SPEED;
+            if touching && slow {
+                self.settling[i] += dt;
+            } else {
+                self.settling[i] = 0.0;
+            }
+            if self.settling[i] >= SETTLE_TIME - 1e-9 {
+                let body = &mut self.physics.bodies[h];
+                body.set_linvel(Vector::ZERO, false);
+                body.set_angvel(Vector::ZERO, false);
+                body.set_body_type(RigidBodyType::Fixed, false);
+                self.frozen[i] = true;
+            }
+        }
+    }
+
+    /// Bodies frozen once settled.
+    pub(crate) fn frozen_count(&self) -> usize {
+        self.frozen.iter().filter(|&&f| f).count()
+    }
+
     /// Pose of baked body `i`.
     pub(crate) fn pose(&self, i: usize) -> Pose {
         pose_of(&self.physics.bodies[self.handles[i]])
@@ -452,14 +584,18 @@ impl ContactWorld {
     pub(crate) fn energy(&self, ground: f64) -> f64 {
         let g = self.physics.gravity;
         let dt = self.physics.integration_parameters.dt;
-        self.setups
-            .iter()
-            .zip(&self.handles)
-            .filter(|(s, _)| !s.fixed)
-            .map(|(_, &h)| {
-                let b = &self.physics.bodies[h];
-                b.kinetic_energy() + b.gravitational_potential_energy(dt, g)
-                    - b.mass() * (-g.y) * ground
+        (0..self.setups.len())
+            .filter(|&i| !self.setups[i].fixed)
+            .map(|i| {
+                let b = &self.physics.bodies[self.handles[i]];
+                let (mass, com) = self.masses[i];
+                if self.frozen[i] {
+                    let y = pose_of(b).transform_point(com).y;
+                    mass * (-g.y) * (y - ground)
+                } else {
+                    b.kinetic_energy() + b.gravitational_potential_energy(dt, g)
+                        - mass * (-g.y) * ground
+                }
             })
             .sum()
     }
@@ -472,7 +608,7 @@ impl ContactWorld {
                 return true;
             }
             let body = &self.physics.bodies[self.handles[i]];
-            if body.is_sleeping() {
+            if self.frozen[i] || body.is_sleeping() {
                 return true;
             }
             from_rapier(body.linvel()).length() < REST_SPEED

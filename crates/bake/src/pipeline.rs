@@ -188,6 +188,9 @@ pub struct Baked {
     pub energy: Vec<f64>,
     /// The first sample at which every body had finished loading (contacts only).
     pub loaded_at_sample: Option<usize>,
+    /// Bodies frozen in place once they had settled (contacts only; see
+    /// [`crate::contacts`]).
+    pub frozen: usize,
 }
 
 /// An object after expansion of arrays, in world coordinates.
@@ -670,6 +673,7 @@ pub fn simulate(
             held_pairs: contact.held_pairs(),
             energy: run.energy,
             loaded_at_sample: run.loaded_at_sample,
+            frozen: contact.frozen_count(),
         });
     }
     let mut loaded_seen = vec![false; bodies.len()];
@@ -724,7 +728,19 @@ pub fn simulate(
         held_pairs: 0,
         energy: Vec::new(),
         loaded_at_sample: None,
+        frozen: 0,
     })
+}
+
+/// Kinetic plus potential energy of the moving bodies in `world`, J.
+fn world_energy(world: &World, bodies: &[BakedBody], ground: f64) -> f64 {
+    let g = world.params().gravity;
+    bodies
+        .iter()
+        .filter(|b| !b.fixed)
+        .filter_map(|b| world.body(b.world_index?).ok())
+        .map(|r| r.kinetic_energy() - r.mass() * g.dot(r.center_of_mass() - DVec3::Y * ground))
+        .sum()
 }
 
 /// How long every moving body must stay slow to count as at rest, s.
@@ -757,8 +773,40 @@ fn run_contacts(
     let mut energy = Vec::new();
     let mut loaded_at_sample = None;
     let ground = scene.scene.ground.map_or(0.0, |g| g.height);
+    // Nothing in contact at the start (a pane in its frame, not a stacked wall): the blast
+    // loading runs in blast-core's own integrator, exactly as without contacts, and rapier
+    // takes the bodies over when it ends.
+    let mut in_world = !contact.touching_at_start();
+    let sample_dt = times.get(1).copied().unwrap_or(1.0);
     for (k, &t) in times.iter().enumerate() {
         while time < t - 1e-12 {
+            if in_world {
+                let dt = sim_spec.dt.min(t - time).max(1e-9);
+                world
+                    .step(dt)
+                    .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
+                time += dt;
+                for (b, seen) in bodies.iter_mut().zip(loaded_seen.iter_mut()) {
+                    if *seen {
+                        continue;
+                    }
+                    if let Some(id) = b.world_index
+                        && let Ok(Some(at)) = world.loading_finished_at(id)
+                    {
+                        *seen = true;
+                        b.loading_finished = Some(at);
+                        b.speed_after_loading = world
+                            .body(id)
+                            .map(|r| r.linear_velocity().length())
+                            .unwrap_or(0.0);
+                    }
+                }
+                if world.all_loaded() {
+                    contact.take_over(&scene.source, world)?;
+                    in_world = false;
+                }
+                continue;
+            }
             let loading = !world.all_loaded();
             let dt = if loading {
                 sim_spec.dt
@@ -784,12 +832,20 @@ fn run_contacts(
             }
         }
         for (i, b) in bodies.iter_mut().enumerate() {
-            b.poses.push(contact.pose(i));
+            let pose = match b.world_index {
+                Some(id) if in_world => world.body(id).map(|r| r.pose()).unwrap_or_default(),
+                _ => contact.pose(i),
+            };
+            b.poses.push(pose);
         }
-        contact.update_rolling();
-
         sampled.push(t);
-        energy.push(contact.energy(ground));
+        energy.push(if in_world {
+            world_energy(world, bodies, ground)
+        } else {
+            contact.update_rolling();
+            contact.settle(sample_dt);
+            contact.energy(ground)
+        });
         if loaded_at_sample.is_none() && world.all_loaded() {
             loaded_at_sample = Some(k);
         }

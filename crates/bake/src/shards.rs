@@ -69,9 +69,9 @@ pub(crate) struct ShardBody {
     pub pieces: Vec<Vec<DVec3>>,
 }
 
-/// The most corners of a convex piece of a shard's collider. Measured with rapier 0.36: prisms
-/// of six or more sides sink through its half-space ground and keep rocking, five corners dip
-/// 15 mm into it on impact, four 5.5 mm.
+/// The most corners of a convex piece of a shard's collider. Measured on the `window-landing`
+/// scene with rapier 0.36: the deepest dip of any shard into the floor on landing is 4 mm with
+/// four corners, 16 mm with six and 21 mm uncapped (which is twice as fast).
 pub(crate) const MAX_PIECE_CORNERS: usize = 4;
 
 /// One pane to fracture: where it is, what hits it, and how its shards are drawn.

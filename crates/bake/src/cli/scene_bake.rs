@@ -218,12 +218,13 @@ impl BakeArgs {
             (Contacts::None, _) => writeln!(out, "  contacts: none (ballistic flight)")?,
             (c, Some(t)) => writeln!(
                 out,
-                "  contacts: {}; everything at rest after {t:.2} s",
+                "  contacts: {}; everything at rest after {t:.2} s ({} bodies frozen once settled)",
                 if c == Contacts::Full {
                     "full"
                 } else {
                     "ground"
-                }
+                },
+                b.frozen
             )?,
             (c, None) => writeln!(
                 out,
