@@ -17,6 +17,7 @@ impl BlastMode {
             standoff,
             damping: loaded.scene.simulation.damping,
             gravity: -loaded.scene.simulation.gravity[1],
+            contacts: loaded.scene.simulation.contacts,
         });
         let msg = format!(
             "loaded {} ({} objects, {} nodes)",
@@ -117,6 +118,7 @@ impl BlastMode {
             standoff: 2.0,
             damping: 1.0,
             gravity: 9.81,
+            contacts: bake::scene::Contacts::Full,
         });
         self.loaded = Some(loaded);
         self.show(doc, false);

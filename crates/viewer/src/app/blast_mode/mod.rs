@@ -58,6 +58,8 @@ pub struct Knobs {
     pub damping: f64,
     /// Gravity, m/s² (downwards).
     pub gravity: f64,
+    /// What the moving bodies collide with (`[simulation] contacts`).
+    pub contacts: bake::scene::Contacts,
 }
 
 /// A finished simulation: the baked animation as a document.
@@ -168,6 +170,7 @@ impl BlastMode {
             let sim = &mut s.scene.simulation;
             sim.damping = k.damping;
             sim.gravity = [0.0, -k.gravity, 0.0];
+            sim.contacts = k.contacts;
             let c = &mut s.scene.charges[0];
             c.mass = k.charge_mass;
             let dir = (DVec3::from_array(c.position) - target).normalize_or(DVec3::Z);
@@ -203,7 +206,9 @@ impl BlastMode {
             &doc,
             &Extras {
                 charges: self.charges.clone(),
-                ground: true,
+                // The scene's own floor where it has one (as in Blender or three.js), else a
+                // checkered plane under the scene.
+                ground: !doc.nodes.iter().any(|n| n.name == "ground"),
             },
         );
         self.doc = Some(Arc::new(doc));
@@ -328,5 +333,49 @@ impl BlastMode {
             _ => bounds,
         };
         settings.camera = OrbitCamera::framing(bounds, view);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bake::scene::Contacts;
+
+    /// The contacts switch starts at the scene's own setting and goes into the simulated
+    /// scene; a scene with a ground shows its own floor, not the viewer's checkered plane.
+    #[test]
+    fn the_contacts_switch_reaches_the_simulation_and_the_floor_is_the_scenes() {
+        let mut blast = BlastMode::default();
+        blast.open_scene("window-landing").unwrap();
+        assert_eq!(blast.knobs.unwrap().contacts, Contacts::Full);
+        blast.knobs.as_mut().unwrap().contacts = Contacts::Ground;
+        let tuned = blast.tuned_scene().unwrap();
+        assert_eq!(tuned.scene.simulation.contacts, Contacts::Ground);
+        let doc = bake::pipeline::rest_document(&tuned).unwrap();
+        assert!(
+            doc.nodes.iter().all(|n| n.name != "ground"),
+            "the preview has no floor"
+        );
+        blast.show(doc, false);
+        assert!(
+            blast.model.as_ref().unwrap().ground.is_some(),
+            "checkered plane"
+        );
+        let baked = bake::simulate(
+            &tuned,
+            &bake::Overrides {
+                duration: Some(0.01),
+                ..Default::default()
+            },
+            |_| {},
+        )
+        .unwrap();
+        blast.show(baked.to_document(), true);
+        assert!(
+            blast.model.as_ref().unwrap().ground.is_none(),
+            "the scene's floor"
+        );
+        blast.open_scene("window").unwrap();
+        assert_eq!(blast.knobs.unwrap().contacts, Contacts::None);
     }
 }

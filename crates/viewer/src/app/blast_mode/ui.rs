@@ -122,6 +122,24 @@ impl BlastMode {
                     .text("Damping (x air resistance)"),
             );
             ui.add(egui::Slider::new(&mut k.gravity, 0.0..=30.0).text("Gravity (m/s²)"));
+            {
+                use bake::scene::Contacts;
+                egui::ComboBox::from_label("Contacts")
+                    .selected_text(match k.contacts {
+                        Contacts::Full => "full",
+                        Contacts::Ground => "ground only",
+                        Contacts::None => "none (ballistic)",
+                    })
+                    .show_ui(ui, |ui| {
+                        ui.selectable_value(&mut k.contacts, Contacts::Full, "full")
+                            .on_hover_text(
+                                "the ground, the fixed objects and each other (rapier3d)",
+                            );
+                        ui.selectable_value(&mut k.contacts, Contacts::Ground, "ground only");
+                        ui.selectable_value(&mut k.contacts, Contacts::None, "none (ballistic)")
+                            .on_hover_text("the paper's flight: through the floor");
+                    });
+            }
             if *k != before
                 && !self.animated
                 && let Some(doc) = self.doc.as_deref().cloned()
