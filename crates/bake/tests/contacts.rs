@@ -185,3 +185,33 @@ fn free_shards_leave_the_blast_as_in_ballistic_flight() {
     assert!(worst <= 1e-9, "{worst}");
     assert!(momentum <= 1e-9, "{momentum}");
 }
+
+/// FNV-1a, 64 bits.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// The contact simulation is deterministic: the brick wall (rapier all the way, the bricks
+/// stand on the ground from the start) bakes to the same bytes twice, and to the committed
+/// digest (rapier's `enhanced-determinism`: the same on every platform). Update the digest
+/// when a change of the bake is intended.
+#[test]
+fn the_brick_wall_with_contacts_bakes_to_the_same_bytes() {
+    let scene = LoadedScene::open("brick-wall").unwrap();
+    assert_eq!(scene.scene.simulation.contacts, Contacts::Full);
+    let bytes = || {
+        let dir = tempfile::tempdir().unwrap();
+        let report = bake::bake(&scene, &Overrides::default(), dir.path(), |_| {}).unwrap();
+        assert!(report.baked.rest_time.is_some(), "the bricks come to rest");
+        std::fs::read(&report.files[0]).unwrap()
+    };
+    let first = bytes();
+    assert_eq!(first, bytes());
+    let digest = fnv1a(&first);
+    println!("brick-wall.glb FNV-1a digest: {digest:#018x}");
+    assert_eq!(digest, BRICK_WALL_DIGEST);
+}
+
+const BRICK_WALL_DIGEST: u64 = 0xf2a5_be85_4bb7_09b3;
