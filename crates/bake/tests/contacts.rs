@@ -201,17 +201,85 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 fn the_brick_wall_with_contacts_bakes_to_the_same_bytes() {
     let scene = LoadedScene::open("brick-wall").unwrap();
     assert_eq!(scene.scene.simulation.contacts, Contacts::Full);
-    let bytes = || {
+    let bake = || {
         let dir = tempfile::tempdir().unwrap();
         let report = bake::bake(&scene, &Overrides::default(), dir.path(), |_| {}).unwrap();
         assert!(report.baked.rest_time.is_some(), "the bricks come to rest");
-        std::fs::read(&report.files[0]).unwrap()
+        (std::fs::read(&report.files[0]).unwrap(), report.baked)
     };
-    let first = bytes();
-    assert_eq!(first, bytes());
+    let (first, baked) = bake();
+    assert_eq!(first, bake().0);
+    bricks_rest_on_the_ground_apart(&baked);
     let digest = fnv1a(&first);
     println!("brick-wall.glb FNV-1a digest: {digest:#018x}");
     assert_eq!(digest, BRICK_WALL_DIGEST);
 }
 
 const BRICK_WALL_DIGEST: u64 = 0xf2a5_be85_4bb7_09b3;
+
+/// A box: centre, unit axes, half extents.
+type Obb = (DVec3, [DVec3; 3], DVec3);
+
+/// How deep two boxes overlap, m: the least overlap of their projections over the 15
+/// separating axes (0 when some axis separates them).
+fn overlap(a: &Obb, b: &Obb) -> f64 {
+    let mut axes: Vec<DVec3> = a.1.iter().chain(&b.1).copied().collect();
+    for u in a.1 {
+        for v in b.1 {
+            let c = u.cross(v);
+            if c.length() > 1e-9 {
+                axes.push(c.normalize());
+            }
+        }
+    }
+    let radius = |o: &Obb, n: DVec3| (0..3).map(|k| o.2[k] * o.1[k].dot(n).abs()).sum::<f64>();
+    axes.iter()
+        .map(|&n| radius(a, n) + radius(b, n) - (b.0 - a.0).dot(n).abs())
+        .fold(f64::INFINITY, f64::min)
+        .max(0.0)
+}
+
+/// The bricks end on the ground behind where the wall stood (away from the charge), none more
+/// than 1 cm in the ground at any frame and none inside another by 5 mm or more.
+fn bricks_rest_on_the_ground_apart(baked: &Baked) {
+    let half = DVec3::new(0.215, 0.065, 0.1025) * 0.5;
+    let mut boxes: Vec<Obb> = Vec::new();
+    let (mut lowest, mut behind) = (f64::INFINITY, 0);
+    for (i, b) in baked.bodies.iter().enumerate() {
+        let v = vertices(baked, i);
+        for pose in &b.poses {
+            let low = v
+                .iter()
+                .map(|&q| pose.transform_point(q).y)
+                .fold(f64::INFINITY, f64::min);
+            lowest = lowest.min(low);
+        }
+        let last = b.poses.last().unwrap();
+        if last.position.z < 0.0 {
+            behind += 1;
+        }
+        let axes = [DVec3::X, DVec3::Y, DVec3::Z].map(|a| last.transform_vector(a));
+        boxes.push((last.position, axes, half));
+    }
+    // The measure itself: a brick overlaps itself by its thinnest extent.
+    assert!((overlap(&boxes[0], &boxes[0]) - 2.0 * half.y).abs() < 1e-9);
+    let mut deepest = 0.0f64;
+    for a in 0..boxes.len() {
+        for b in a + 1..boxes.len() {
+            deepest = deepest.max(overlap(&boxes[a], &boxes[b]));
+        }
+    }
+    let highest = boxes
+        .iter()
+        .map(|o| o.0.y)
+        .fold(f64::NEG_INFINITY, f64::max);
+    println!(
+        "bricks: lowest point {lowest:.4} m, highest centre at rest {highest:.3} m, {behind} of {} behind the wall, deepest overlap {:.1} mm",
+        boxes.len(),
+        deepest * 1e3
+    );
+    assert!(lowest > -0.01, "{lowest}");
+    assert!(deepest < 0.005, "{deepest}");
+    assert_eq!(behind, boxes.len());
+    assert!(highest < 0.5, "{highest}");
+}
