@@ -71,9 +71,12 @@ fn material_index(name: &str) -> Option<usize> {
 }
 
 /// The bake's material called `name` (`glass`, `brick`, `concrete`, `frame`, `wood`, `steel`,
-/// `glass-interior` for the shards' broken edges, or `ground`), as it writes it into the glTF.
+/// `glass-interior` for the shards' broken edges, or `ground` for the floor), as it writes it into the glTF.
 pub fn material(name: &str) -> Option<Material> {
-    materials().into_iter().find(|m| m.name == name)
+    materials()
+        .into_iter()
+        .chain([ground_material()])
+        .find(|m| m.name == name)
 }
 
 /// Every material the bake writes, in the order of [`Baked::materials`].
@@ -106,7 +109,12 @@ fn materials() -> Vec<Material> {
         transmission: None,
         double_sided: false,
     });
-    out.push(Material {
+    out
+}
+
+/// The floor's material, after [`materials`] in a document with a floor.
+fn ground_material() -> Material {
+    Material {
         name: "ground".into(),
         base_color: [0.32, 0.32, 0.3, 1.0],
         metallic: 0.0,
@@ -114,11 +122,10 @@ fn materials() -> Vec<Material> {
         alpha_mode: AlphaMode::Opaque,
         transmission: None,
         double_sided: false,
-    });
-    out
+    }
 }
 
-/// Index of the ground's material in [`Baked::materials`].
+/// Index of the floor's material in a document with a floor.
 const GROUND_MATERIAL: usize = MATERIALS.len() + 1;
 
 /// One body of a baked animation.
@@ -891,7 +898,7 @@ fn subdivision_area(mesh: &Mesh) -> f64 {
 
 impl Baked {
     /// The glTF document: one node per body, one animation, and a floor where the scene has
-    /// a ground. A body's track ends at its last move: a body at rest (asleep in the contact
+    /// a ground that the bodies land on (see [`Self::floor`]). A body's track ends at its last move: a body at rest (asleep in the contact
     /// simulation) emits no further keyframes, so idle time does not grow the file.
     pub fn to_document(&self) -> Document {
         let mut nodes: Vec<glb::Node> = self
@@ -939,7 +946,10 @@ impl Baked {
             })
             .collect();
         let mut meshes = self.meshes.clone();
-        if let Some(ground) = &self.scene.scene.ground {
+        let mut materials = self.materials.clone();
+        if let Some(ground) = self.floor() {
+            debug_assert_eq!(materials.len(), GROUND_MATERIAL);
+            materials.push(ground_material());
             meshes.push(self.floor_mesh(ground.height));
             nodes.push(glb::Node {
                 name: "ground".into(),
@@ -955,10 +965,20 @@ impl Baked {
         }];
         Document {
             meshes,
-            materials: self.materials.clone(),
+            materials,
             nodes,
             animations,
         }
+    }
+
+    /// The ground the document draws as a floor: the scene's, when contacts are on. Without
+    /// contacts the bodies fly through the ground, and a floor they fall through would only
+    /// hide them.
+    pub fn floor(&self) -> Option<&crate::scene::GroundSpec> {
+        let s = &self.scene.scene;
+        s.ground
+            .as_ref()
+            .filter(|_| s.simulation.contacts != Contacts::None)
     }
 
     /// The floor: a square at the ground's height, facing up, covering every body's sampled

@@ -129,8 +129,8 @@ fn every_built_in_scene_bakes_to_a_file_an_independent_reader_accepts() {
         .unwrap();
         let glb = std::fs::read(&report.files[0]).unwrap();
         let g = gltf::Gltf::from_slice(&glb).unwrap_or_else(|e| panic!("{name}: {e}"));
-        // One node per body, and the floor where the scene has a ground.
-        let floor = usize::from(scene.scene.ground.is_some());
+        // One node per body, and the floor where the scene has a ground to land on.
+        let floor = usize::from(report.baked.floor().is_some());
         assert_eq!(
             g.nodes().count(),
             report.baked.bodies.len() + floor,
@@ -226,7 +226,7 @@ fn same_scene_and_seed_give_the_same_bytes() {
     );
 }
 
-const GOLDEN_WINDOW_DIGEST: u64 = 0x00a0_a544_9bb9_8946;
+const GOLDEN_WINDOW_DIGEST: u64 = 0xda2c_551e_651a_1782;
 
 fn bake_cli(dir: &Path, args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_bake"))

@@ -472,9 +472,8 @@ fn changed_fraction(a: &image::RgbaImage, b: &image::RgbaImage, mask: [u32; 2]) 
 /// then gone from its frame) a good part of the picture changes. Before the fix, framed on the
 /// whole rest scene, 0.14 % of a side tile and 0.35 % of a front tile changed; now about 3 %
 /// and 5.5 %. The side view's bound is lower because in a side view the pane is seen nearly
-/// edge-on, and by the last frame (600 ms) most shards have fallen through the ground plane:
-/// the bake's simulation has no floor (the median shard is 0.38 m below it), and the plane
-/// hides them.
+/// edge-on, and by the last frame (600 ms) most shards have fallen through the ground plane
+/// (no contacts in this scene; the median shard is 0.38 m below it), and the plane hides them.
 #[test]
 fn the_window_side_sheet_shows_the_shards_move() {
     let scene = LoadedScene::open("window").unwrap();
