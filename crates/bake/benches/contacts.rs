@@ -1,12 +1,13 @@
 //! How the contact simulation's cost grows with the body count: walls of loose bricks (the
-//! `brick-wall` scene's bricks, bond and charge) of about 500, 2,000 and 8,000 bricks, each
-//! blown down by the blast and simulated with `contacts = "full"` for the first 0.5 s (the
-//! blast, the flight and the first impacts; every brick is awake). Each size is one
-//! `bake::simulate`, setup and fracture included (no panes here, so it is the blast loading
-//! and rapier).
+//! `brick-wall` scene's bricks, bond and charge) of about 500 and 2,000 bricks, each blown
+//! down by the blast and simulated with `contacts = "full"` for the first 0.5 s (the blast,
+//! the flight and the first impacts). Each size is one `bake::simulate`, setup included (no
+//! panes here, so it is the blast loading and rapier). 8,000 bricks is left out: at the
+//! growth measured here a single run would take minutes.
 //!
-//! Besides criterion's report, the bench prints a summary: the median per size, the cost per
-//! brick and simulated second, and the ratios between the sizes (4× the bricks each).
+//! Criterion times the 500-brick wall; then the bench prints a summary: the median of three
+//! interleaved runs per size, the cost per brick and simulated second, and the ratio between
+//! the sizes (4× the bricks).
 //!
 //! Run with `cargo bench -p bake --bench contacts`.
 
@@ -52,7 +53,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() {
-    let sizes = [[25, 20], [50, 40], [100, 80]];
+    let sizes = [[25, 20], [50, 40]];
     let scenes: Vec<LoadedScene> = sizes.iter().map(|&c| wall(c)).collect();
     let mut criterion = Criterion::default()
         .sample_size(10)
@@ -60,17 +61,15 @@ fn main() {
         .measurement_time(Duration::from_secs(1))
         .configure_from_args();
     let mut group = criterion.benchmark_group("contacts");
-    for (scene, size) in scenes.iter().zip(sizes) {
-        group.bench_function(format!("{} bricks", size[0] * size[1]), |b| {
-            b.iter(|| black_box(run(scene)))
-        });
-    }
+    group.bench_function(format!("{} bricks", sizes[0][0] * sizes[0][1]), |b| {
+        b.iter(|| black_box(run(&scenes[0])))
+    });
     group.finish();
 
-    // The summary: five timed runs per size, interleaved.
+    // The summary: three timed runs per size, interleaved.
     let mut times = vec![Vec::new(); scenes.len()];
     let mut bodies = vec![0; scenes.len()];
-    for _ in 0..5 {
+    for _ in 0..3 {
         for (k, scene) in scenes.iter().enumerate() {
             let t = Instant::now();
             bodies[k] = run(scene);
@@ -78,7 +77,7 @@ fn main() {
         }
     }
     let medians: Vec<f64> = times.into_iter().map(median).collect();
-    println!("contacts summary ({SECONDS} s simulated, medians of 5, interleaved):");
+    println!("contacts summary ({SECONDS} s simulated, medians of 3, interleaved):");
     for (k, m) in medians.iter().enumerate() {
         println!(
             "  {:>5} bricks: {m:.2} s, {:.0} µs per brick and simulated second{}",
