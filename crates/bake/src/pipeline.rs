@@ -695,21 +695,9 @@ pub fn simulate(
             world
                 .step(dt)
                 .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
-            for (b, seen) in bodies.iter_mut().zip(loaded_seen.iter_mut()) {
-                if *seen {
-                    continue;
-                }
-                if let Some(id) = b.world_index
-                    && let Ok(Some(at)) = world.loading_finished_at(id)
-                {
-                    *seen = true;
-                    b.loading_finished = Some(at);
-                    b.speed_after_loading = world
-                        .body(id)
-                        .map(|r| r.linear_velocity().length())
-                        .unwrap_or(0.0);
-                }
-            }
+            note_finished(&world, &mut bodies, &mut loaded_seen, |_, id| {
+                world.body(id).map_or(0.0, |r| r.linear_velocity().length())
+            });
         }
         for b in &mut bodies {
             let pose = b
@@ -737,6 +725,28 @@ pub fn simulate(
         loaded_at_sample: None,
         frozen: 0,
     })
+}
+
+/// Records when each body that has just finished loading did, and its speed then
+/// (`speed(body index, world index)`); `seen` marks the bodies already recorded.
+fn note_finished(
+    world: &World,
+    bodies: &mut [BakedBody],
+    seen: &mut [bool],
+    speed: impl Fn(usize, usize) -> f64,
+) {
+    for (i, (b, seen)) in bodies.iter_mut().zip(seen.iter_mut()).enumerate() {
+        if *seen {
+            continue;
+        }
+        if let Some(id) = b.world_index
+            && let Ok(Some(at)) = world.loading_finished_at(id)
+        {
+            *seen = true;
+            b.loading_finished = Some(at);
+            b.speed_after_loading = speed(i, id);
+        }
+    }
 }
 
 /// Kinetic plus potential energy of the moving bodies in `world`, J.
@@ -793,21 +803,9 @@ fn run_contacts(
                     .step(dt)
                     .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
                 time += dt;
-                for (b, seen) in bodies.iter_mut().zip(loaded_seen.iter_mut()) {
-                    if *seen {
-                        continue;
-                    }
-                    if let Some(id) = b.world_index
-                        && let Ok(Some(at)) = world.loading_finished_at(id)
-                    {
-                        *seen = true;
-                        b.loading_finished = Some(at);
-                        b.speed_after_loading = world
-                            .body(id)
-                            .map(|r| r.linear_velocity().length())
-                            .unwrap_or(0.0);
-                    }
-                }
+                note_finished(world, bodies, &mut loaded_seen, |_, id| {
+                    world.body(id).map_or(0.0, |r| r.linear_velocity().length())
+                });
                 if world.all_loaded() {
                     contact.take_over(&scene.source, world)?;
                     in_world = false;
@@ -824,18 +822,9 @@ fn run_contacts(
             contact.step(&scene.source, world, dt, loading)?;
             time += dt;
             if loading {
-                for (i, (b, seen)) in bodies.iter_mut().zip(loaded_seen.iter_mut()).enumerate() {
-                    if *seen {
-                        continue;
-                    }
-                    if let Some(id) = b.world_index
-                        && let Ok(Some(at)) = world.loading_finished_at(id)
-                    {
-                        *seen = true;
-                        b.loading_finished = Some(at);
-                        b.speed_after_loading = contact.velocity(i).length();
-                    }
-                }
+                note_finished(world, bodies, &mut loaded_seen, |i, _| {
+                    contact.velocity(i).length()
+                });
             }
         }
         for (i, b) in bodies.iter_mut().enumerate() {
