@@ -187,9 +187,12 @@ impl SceneModel {
         let mut tracks = Vec::new();
         if let Some(a) = animation {
             for t in &a.tracks {
+                // A track may stop before the animation does (a body at rest): it holds its
+                // last pose from then on.
                 if t.node < doc.nodes.len()
-                    && t.translations.len() == a.times.len()
-                    && t.rotations.len() == a.times.len()
+                    && !t.translations.is_empty()
+                    && t.translations.len() <= a.times.len()
+                    && t.rotations.len() == t.translations.len()
                 {
                     track_of[t.node] = Some(tracks.len());
                     let tr = t
@@ -299,7 +302,8 @@ impl SceneModel {
         let (k, f) = sample_at(&self.times, t);
         let (tr, rot) = track;
         if k + 1 >= tr.len() {
-            return (tr[k], rot[k]);
+            let last = k.min(tr.len() - 1);
+            return (tr[last], rot[last]);
         }
         (tr[k].lerp(tr[k + 1], f), rot[k].slerp(rot[k + 1], f))
     }
@@ -777,5 +781,37 @@ mod tests {
         assert_eq!(m.duration(), 1.0);
         assert_eq!(m.pick(Vec3::new(1.0, 0.0, 5.0), Vec3::NEG_Z, 0.5), Some(0));
         assert_eq!(m.pick(Vec3::new(5.0, 0.0, 5.0), Vec3::NEG_Z, 0.5), None);
+    }
+
+    /// A track that stops before the animation (a body at rest, as the bake writes it) moves
+    /// the node up to its last sample and holds that pose after it.
+    #[test]
+    fn a_short_track_holds_its_last_pose() {
+        let doc = glb::Document {
+            meshes: vec![cube(0)],
+            materials: vec![material(None)],
+            nodes: vec![node(0, 0.0), node(0, 5.0)],
+            animations: vec![glb::Animation {
+                name: "a".into(),
+                times: vec![0.0, 1.0, 2.0, 3.0],
+                tracks: vec![
+                    glb::Track {
+                        node: 0,
+                        translations: vec![[0.0; 3], [2.0, 0.0, 0.0]],
+                        rotations: vec![[0.0, 0.0, 0.0, 1.0]; 2],
+                    },
+                    glb::Track {
+                        node: 1,
+                        translations: vec![[5.0, 0.0, 0.0]; 4],
+                        rotations: vec![[0.0, 0.0, 0.0, 1.0]; 4],
+                    },
+                ],
+            }],
+        };
+        let m = SceneModel::from_document(&doc, &Extras::default());
+        assert_eq!(m.node_pose(0, 0.5).0, Vec3::new(1.0, 0.0, 0.0));
+        assert_eq!(m.node_pose(0, 2.5).0, Vec3::new(2.0, 0.0, 0.0));
+        assert_eq!(m.node_pose(0, 9.0).0, Vec3::new(2.0, 0.0, 0.0));
+        assert_eq!(m.duration(), 3.0);
     }
 }
