@@ -266,7 +266,8 @@ pub fn render_contact_sheet(
             .iter()
             .map(|&(c, r)| (glam::Vec3::from_array(c), r))
             .collect(),
-        ground: true,
+        // The document's own floor where it has one (a scene with contacts), else a plane.
+        ground: !doc.nodes.iter().any(|n| n.name == "ground"),
     };
     let model = SceneModel::from_document(doc, &extras);
     let gpu = Offscreen::new()?;
