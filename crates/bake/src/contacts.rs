@@ -175,7 +175,6 @@ pub(crate) struct ContactWorld {
     handles: Vec<RigidBodyHandle>,
     setups: Vec<BodySetup>,
     held: HashSet<(u32, u32)>,
-    time: f64,
     steps: u64,
     /// How long each body has been settling (slow and touching something), s.
     settling: Vec<f64>,
@@ -190,7 +189,6 @@ impl std::fmt::Debug for ContactWorld {
         f.debug_struct("ContactWorld")
             .field("bodies", &self.handles.len())
             .field("held_pairs", &self.held.len())
-            .field("time", &self.time)
             .finish_non_exhaustive()
     }
 }
@@ -343,7 +341,6 @@ impl ContactWorld {
             handles,
             setups,
             held: HashSet::new(),
-            time: 0.0,
             steps: 0,
             settling: vec![0.0; n],
             frozen: vec![false; n],
@@ -448,35 +445,11 @@ impl ContactWorld {
         }
         self.physics.integration_parameters.dt = dt;
         self.physics.step_with_events(&HeldApart(&self.held), &());
-        self.time += dt;
         self.steps += 1;
         if self.steps.is_multiple_of(8) {
             self.release_separated();
         }
         Ok(())
-    }
-
-    /// Rolling resistance, which rapier lacks: a moving body in contact with anything gets
-    /// angular damping [`ROLLING_DAMPING`], a body in flight none. Called once per sample.
-    pub(crate) fn update_rolling(&mut self) {
-        let rolling = ROLLING_DAMPING;
-        for (i, s) in self.setups.iter().enumerate() {
-            if s.fixed {
-                continue;
-            }
-            let h = self.handles[i];
-            let touching = self.physics.bodies[h].colliders().iter().any(|&c| {
-                self.physics
-                    .narrow_phase
-                    .contact_pairs_with(c)
-                    .any(|p| p.has_any_active_contact())
-            });
-            let body = &mut self.physics.bodies[h];
-            let d = if touching { rolling } else { 0.0 };
-            if body.angular_damping() != d {
-                body.set_angular_damping(d);
-            }
-        }
     }
 
     /// Whether any moving body touches the ground or another moving body (not a held pair) at
@@ -527,27 +500,33 @@ impl ContactWorld {
         Ok(())
     }
 
-    /// Freezes the bodies that have settled: touching something and the centre slower than
-    /// [`SETTLE_SPEED`], for [`SETTLE_TIME`] in a row (checked every `dt` of sampling). Spin is
-    /// not asked about: small shards lying flat keep turning slowly on the spot in rapier. A frozen body is fixed from then on: others land
-    /// on it, nothing moves it again.
-    pub(crate) fn settle(&mut self, dt: f64) {
+    /// Once per sample, for each moving body that is not frozen: rolling resistance, which
+    /// rapier lacks (angular damping [`ROLLING_DAMPING`] while it touches anything, none in
+    /// flight), and settling. A body that touches something with its centre slower than
+    /// [`SETTLE_SPEED`] for [`SETTLE_TIME`] in a row (checked every `dt` of sampling) is
+    /// frozen: fixed from then on, others land on it, nothing moves it again. Spin is not asked
+    /// about: small shards lying flat keep turning slowly on the spot in rapier.
+    pub(crate) fn after_sample(&mut self, dt: f64) {
         for i in 0..self.setups.len() {
             if self.setups[i].fixed || self.frozen[i] {
                 continue;
             }
             let h = self.handles[i];
-            let body = &self.physics.bodies[h];
-            if body.is_sleeping() {
-                self.settling[i] = 0.0;
-                continue;
-            }
-            let touching = body.colliders().iter().any(|&c| {
+            let touching = self.physics.bodies[h].colliders().iter().any(|&c| {
                 self.physics
                     .narrow_phase
                     .contact_pairs_with(c)
                     .any(|p| p.has_any_active_contact())
             });
+            let body = &mut self.physics.bodies[h];
+            let damping = if touching { ROLLING_DAMPING } else { 0.0 };
+            if body.angular_damping() != damping {
+                body.set_angular_damping(damping);
+            }
+            if body.is_sleeping() {
+                self.settling[i] = 0.0;
+                continue;
+            }
             let slow = from_rapier(body.linvel()).length() < SETTLE_SPEED;
             if touching && slow {
                 self.settling[i] += dt;
@@ -555,7 +534,6 @@ impl ContactWorld {
                 self.settling[i] = 0.0;
             }
             if self.settling[i] >= SETTLE_TIME - 1e-9 {
-                let body = &mut self.physics.bodies[h];
                 body.set_linvel(Vector::ZERO, false);
                 body.set_angvel(Vector::ZERO, false);
                 body.set_body_type(RigidBodyType::Fixed, false);
@@ -613,10 +591,5 @@ impl ContactWorld {
             }
             from_rapier(body.linvel()).length() < REST_SPEED
         })
-    }
-
-    /// Same-pane shard pairs still held apart.
-    pub(crate) fn held_pairs(&self) -> usize {
-        self.held.len()
     }
 }

@@ -46,5 +46,7 @@ pub mod shards;
 pub mod sheet;
 
 pub use error::{BakeError, SceneError};
-pub use pipeline::{BakeReport, Baked, BakedBody, Overrides, Timings, bake, simulate, write};
+pub use pipeline::{
+    BakeReport, Baked, BakedBody, ContactSummary, Overrides, Timings, bake, simulate, write,
+};
 pub use shards::PaneReport;

@@ -185,19 +185,8 @@ pub struct Baked {
     pub world: World,
     /// Phase times.
     pub timings: Timings,
-    /// When every moving body had come to rest, s (contacts only; `None` if they had not by
-    /// the end). The animation ends there.
-    pub rest_time: Option<f64>,
-    /// Same-pane shard pairs still held apart at the end (contacts only).
-    pub held_pairs: usize,
-    /// Kinetic plus potential energy of the moving bodies at each sample, J (contacts only:
-    /// rapier's velocities; empty without contacts).
-    pub energy: Vec<f64>,
-    /// The first sample at which every body had finished loading (contacts only).
-    pub loaded_at_sample: Option<usize>,
-    /// Bodies frozen in place once they had settled (contacts only; see
-    /// [`crate::contacts`]).
-    pub frozen: usize,
+    /// What the contact simulation measured (`None` without contacts).
+    pub contacts: Option<ContactSummary>,
 }
 
 /// An object after expansion of arrays, in world coordinates.
@@ -649,16 +638,18 @@ pub fn simulate(
     let ts = Instant::now();
     let frames = (duration * fps).round().max(1.0) as usize;
     let times: Vec<f64> = (0..=frames).map(|k| k as f64 / fps).collect();
-    let contacts = sim_spec.contacts;
-    if contacts != Contacts::None {
+    let (times, contacts) = if sim_spec.contacts == Contacts::None {
+        run_ballistic(scene, &mut world, &mut bodies, &times, &mut progress)?;
+        (times, None)
+    } else {
         let mut contact = ContactWorld::new(
             &scene.source,
             &world,
             setups,
             scene.scene.ground.as_ref(),
-            contacts,
+            sim_spec.contacts,
         )?;
-        let run = run_contacts(
+        let (times, summary) = run_contacts(
             scene,
             &mut world,
             &mut contact,
@@ -666,23 +657,32 @@ pub fn simulate(
             &times,
             &mut progress,
         )?;
-        timings.simulate = ts.elapsed().as_secs_f64();
-        return Ok(Baked {
-            scene: scene.clone(),
-            times: run.times,
-            bodies,
-            meshes,
-            materials,
-            panes,
-            world,
-            timings,
-            rest_time: run.rest_time,
-            held_pairs: contact.held_pairs(),
-            energy: run.energy,
-            loaded_at_sample: run.loaded_at_sample,
-            frozen: contact.frozen_count(),
-        });
-    }
+        (times, Some(summary))
+    };
+    timings.simulate = ts.elapsed().as_secs_f64();
+    Ok(Baked {
+        scene: scene.clone(),
+        times,
+        bodies,
+        meshes,
+        materials,
+        panes,
+        world,
+        timings,
+        contacts,
+    })
+}
+
+/// The paper's ballistic flight: `world` steps at the loading time step until every body has
+/// finished loading, then at the ballistic one; every body's pose is sampled at `times`.
+fn run_ballistic(
+    scene: &LoadedScene,
+    world: &mut World,
+    bodies: &mut [BakedBody],
+    times: &[f64],
+    progress: &mut impl FnMut(f64),
+) -> Result<(), BakeError> {
+    let sim_spec = &scene.scene.simulation;
     let mut loaded_seen = vec![false; bodies.len()];
     for (k, &t) in times.iter().enumerate() {
         while world.time() < t - 1e-12 {
@@ -695,11 +695,11 @@ pub fn simulate(
             world
                 .step(dt)
                 .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
-            note_finished(&world, &mut bodies, &mut loaded_seen, |_, id| {
+            note_finished(world, bodies, &mut loaded_seen, |_, id| {
                 world.body(id).map_or(0.0, |r| r.linear_velocity().length())
             });
         }
-        for b in &mut bodies {
+        for b in bodies.iter_mut() {
             let pose = b
                 .world_index
                 .and_then(|id| world.body(id).ok())
@@ -709,22 +709,7 @@ pub fn simulate(
         }
         progress((k + 1) as f64 / times.len() as f64);
     }
-    timings.simulate = ts.elapsed().as_secs_f64();
-    Ok(Baked {
-        scene: scene.clone(),
-        times,
-        bodies,
-        meshes,
-        materials,
-        panes,
-        world,
-        timings,
-        rest_time: None,
-        held_pairs: 0,
-        energy: Vec::new(),
-        loaded_at_sample: None,
-        frozen: 0,
-    })
+    Ok(())
 }
 
 /// Records when each body that has just finished loading did, and its speed then
@@ -763,12 +748,18 @@ fn world_energy(world: &World, bodies: &[BakedBody], ground: f64) -> f64 {
 /// How long every moving body must stay slow to count as at rest, s.
 const REST_HOLD: f64 = 0.25;
 
-/// What [`run_contacts`] sampled.
-struct ContactRun {
-    times: Vec<f64>,
-    rest_time: Option<f64>,
-    energy: Vec<f64>,
-    loaded_at_sample: Option<usize>,
+/// What the contact simulation of a bake measured ([`Baked::contacts`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactSummary {
+    /// When every moving body had come to rest, s (`None` if they had not by the end). The
+    /// animation ends there.
+    pub rest_time: Option<f64>,
+    /// Kinetic plus potential energy of the moving bodies at each sample, J.
+    pub energy: Vec<f64>,
+    /// The first sample at which every body had finished loading.
+    pub loaded_at_sample: Option<usize>,
+    /// Bodies frozen in place once they had settled (see [`crate::contacts`]).
+    pub frozen: usize,
 }
 
 /// The contact simulation: blast loading into rapier at `dt`, then rapier alone at
@@ -781,7 +772,7 @@ fn run_contacts(
     bodies: &mut [BakedBody],
     times: &[f64],
     progress: &mut impl FnMut(f64),
-) -> Result<ContactRun, BakeError> {
+) -> Result<(Vec<f64>, ContactSummary), BakeError> {
     let sim_spec = &scene.scene.simulation;
     let mut time = 0.0;
     let mut sampled = Vec::new();
@@ -789,6 +780,7 @@ fn run_contacts(
     let mut slow_since: Option<(usize, f64)> = None;
     let mut energy = Vec::new();
     let mut loaded_at_sample = None;
+    let mut rest_time = None;
     let ground = scene.scene.ground.map_or(0.0, |g| g.height);
     // Nothing in contact at the start (a pane in its frame, not a stacked wall): the blast
     // loading runs in blast-core's own integrator, exactly as without contacts, and rapier
@@ -838,8 +830,7 @@ fn run_contacts(
         energy.push(if in_world {
             world_energy(world, bodies, ground)
         } else {
-            contact.update_rolling();
-            contact.settle(sample_dt);
+            contact.after_sample(sample_dt);
             contact.energy(ground)
         });
         if loaded_at_sample.is_none() && world.all_loaded() {
@@ -856,23 +847,20 @@ fn run_contacts(
                     b.poses.truncate(first + 1);
                 }
                 progress(1.0);
-                return Ok(ContactRun {
-                    times: sampled,
-                    rest_time: Some(since),
-                    energy,
-                    loaded_at_sample,
-                });
+                rest_time = Some(since);
+                break;
             }
         } else {
             slow_since = None;
         }
     }
-    Ok(ContactRun {
-        times: sampled,
-        rest_time: None,
+    let summary = ContactSummary {
+        rest_time,
         energy,
         loaded_at_sample,
-    })
+        frozen: contact.frozen_count(),
+    };
+    Ok((sampled, summary))
 }
 
 /// Panel size for a whole (unfractured) object: a few panels across its smallest face, so that

@@ -103,8 +103,9 @@ fn shards_land_pass_through_nothing_lose_energy_and_rest() {
     assert_eq!(landed, shards);
 
     // Energy.
-    let start = baked.loaded_at_sample.expect("loading finished");
-    let e = &baked.energy[start..];
+    let summary = baked.contacts.as_ref().expect("a contact simulation");
+    let start = summary.loaded_at_sample.expect("loading finished");
+    let e = &summary.energy[start..];
     let worst = e.windows(2).map(|w| w[1] - w[0]).fold(f64::MIN, f64::max);
     println!(
         "energy at the end of loading {:.3} J, at rest {:.3} J, largest rise per sample {:.2e} J",
@@ -119,10 +120,10 @@ fn shards_land_pass_through_nothing_lose_energy_and_rest() {
     assert!(worst <= 1e-3 * e[0], "{worst} J against {} J", e[0]);
 
     // Rest.
-    let rest = baked.rest_time.expect("everything comes to rest");
+    let rest = summary.rest_time.expect("everything comes to rest");
     println!(
         "at rest after {rest:.2} s; {} of {shards} frozen once settled",
-        baked.frozen
+        summary.frozen
     );
     assert!(rest < 5.0);
     assert!(
@@ -204,7 +205,12 @@ fn the_brick_wall_with_contacts_bakes_to_the_same_bytes() {
     let bake = || {
         let dir = tempfile::tempdir().unwrap();
         let report = bake::bake(&scene, &Overrides::default(), dir.path(), |_| {}).unwrap();
-        assert!(report.baked.rest_time.is_some(), "the bricks come to rest");
+        let summary = report
+            .baked
+            .contacts
+            .as_ref()
+            .expect("a contact simulation");
+        assert!(summary.rest_time.is_some(), "the bricks come to rest");
         (std::fs::read(&report.files[0]).unwrap(), report.baked)
     };
     let (first, baked) = bake();

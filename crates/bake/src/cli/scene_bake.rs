@@ -214,28 +214,25 @@ impl BakeArgs {
         if let Some((name, speed)) = b.fastest() {
             writeln!(out, "  fastest after loading: {name} at {speed:.2} m/s")?;
         }
-        match (b.scene.scene.simulation.contacts, b.rest_time) {
-            (Contacts::None, _) => writeln!(out, "  contacts: none (ballistic flight)")?,
-            (c, Some(t)) => writeln!(
-                out,
-                "  contacts: {}; everything at rest after {t:.2} s ({} bodies frozen once settled)",
-                if c == Contacts::Full {
-                    "full"
-                } else {
-                    "ground"
-                },
-                b.frozen
-            )?,
-            (c, None) => writeln!(
-                out,
-                "  contacts: {}; still moving at the end ({:.2} s)",
-                if c == Contacts::Full {
-                    "full"
-                } else {
-                    "ground"
-                },
-                b.times.last().copied().unwrap_or(0.0)
-            )?,
+        let mode = match b.scene.scene.simulation.contacts {
+            Contacts::Full => "full",
+            Contacts::Ground => "ground",
+            Contacts::None => "none",
+        };
+        match &b.contacts {
+            None => writeln!(out, "  contacts: none (ballistic flight)")?,
+            Some(c) => match c.rest_time {
+                Some(t) => writeln!(
+                    out,
+                    "  contacts: {mode}; everything at rest after {t:.2} s ({} bodies frozen once settled)",
+                    c.frozen
+                )?,
+                None => writeln!(
+                    out,
+                    "  contacts: {mode}; still moving at the end ({:.2} s)",
+                    b.times.last().copied().unwrap_or(0.0)
+                )?,
+            },
         }
         Ok(())
     }
