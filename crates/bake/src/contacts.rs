@@ -17,14 +17,22 @@
 //! - fixed objects: static colliders (boxes as cuboids, meshes as triangle meshes);
 //! - bricks, boxes and whole panes: cuboids; glTF meshes: their convex hull (a mesh that is
 //!   far from convex collides as its hull, which is larger);
-//! - shards: their exact shape, a compound of convex prisms, the fragment's convex pieces of
-//!   at most four corners each (Hertel–Mehlhorn on its triangulation, [`fracture::convex`]);
-//!   slivers under [`SLIVER_AREA`] as their box.
+//! - shards: their shape, a compound of convex prisms: the fragment's outline simplified to
+//!   within 1 mm ([`fracture::convex::simplify_outline`]; a crack-grown outline has many
+//!   nearly collinear vertices, and every corner costs contact tests), cut into convex pieces
+//!   of at most four corners each (Hertel–Mehlhorn on its triangulation,
+//!   [`fracture::convex`]); slivers under [`SLIVER_AREA`] as their box. The mass properties
+//!   are the exact fragment's, whatever the collider. On `window-landing` this is 1,201
+//!   pieces for 269 shards (4,477 unsimplified) and a bake 4 times faster.
 //!
 //! Shards of one pane start edge to edge. A pair of them whose boxes come within the contact
 //! distance of each other at the start does not collide until the boxes have separated once
 //! (a contact hook), so the first contact adds no energy; the other pairs collide from the
-//! start. `contacts = "ground"` keeps only the ground.
+//! start. A shard whose pairs are all released loses its hook, so rapier recycles its
+//! contacts again. `contacts = "ground"` keeps only the ground.
+//!
+//! The ground is a half-space, and a half-space's box is infinite: a hook skips a body's pair
+//! with it while the body's box is higher above it than the body can come down in a step.
 //!
 //! Bodies are asleep until the blast first loads them (the built-in world's
 //! `hold_until_struck`): a wall of loose bricks stands until the front arrives, a pane stays in
@@ -35,7 +43,8 @@
 //! - contacts predicted 1 cm ahead, at steps of `contact_dt` (1/480 s): a shard landing at
 //!   5 m/s dips at most 7 mm into the floor (2 cm at 1/240 s);
 //! - no swept CCD: rapier 0.36's sweeps recompute each piece's mass properties and took 40 %
-//!   of the run, and the half-space ground cannot be tunnelled through;
+//!   of the run, and the half-space ground cannot be tunnelled through; rapier's soft CCD
+//!   instead (contacts predicted up to [`SOFT_CCD`] ahead along a body's motion);
 //! - rolling resistance, which rapier lacks: angular damping [`ROLLING_DAMPING`] while a body
 //!   touches anything;
 //! - a body touching something whose centre stays under [`SETTLE_SPEED`] for [`SETTLE_TIME`]
@@ -70,6 +79,9 @@ pub const SETTLE_TIME: f64 = 0.25;
 /// A body is at rest below this speed, m/s (or once rapier has put it to sleep).
 pub const REST_SPEED: f64 = 0.01;
 
+/// How far ahead rapier's soft CCD looks for a moving body's contacts, m: a shard falling
+/// edge-first at 5 m/s onto the floor dips 6 mm at steps of 1/480 s with it, 12 mm without.
+pub const SOFT_CCD: f64 = 0.05;
 /// Rapier's length unit, m (see [`ContactWorld::new`]).
 const LENGTH_UNIT: f64 = 0.1;
 /// How far ahead contacts are predicted, m.
@@ -134,17 +146,48 @@ const GROUND: Group = Group::GROUP_1;
 const FIXED: Group = Group::GROUP_2;
 const MOVING: Group = Group::GROUP_3;
 
-/// Same-pane shard pairs still held apart (see the module docs), by baked body index.
-struct HeldApart<'a>(&'a HashSet<(u32, u32)>);
+/// The ground collider's `user_data` (shards carry their body index + 1, everything else 0).
+const GROUND_TAG: u128 = u128::MAX;
 
-impl PhysicsHooks for HeldApart<'_> {
+/// Which pairs rapier computes contacts for: not the same-pane shard pairs still held apart
+/// (see the module docs), and not a body with the ground while the body's box is clearly above
+/// it. The half-space ground's box is infinite, so without the second test rapier would test
+/// every convex piece of every shard against the ground at every step, wherever it is.
+struct PairFilter<'a> {
+    /// Held pairs, by baked body index.
+    held: &'a HashSet<(u32, u32)>,
+    /// The ground's height, m.
+    ground: f64,
+    /// The step, s.
+    dt: f64,
+}
+
+impl PhysicsHooks for PairFilter<'_> {
     fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
-        let a = context.colliders[context.collider1].user_data;
-        let b = context.colliders[context.collider2].user_data;
-        // user_data: body index + 1 for shards, 0 for everything else.
+        let (c1, c2) = (
+            &context.colliders[context.collider1],
+            &context.colliders[context.collider2],
+        );
+        let (a, b) = (c1.user_data, c2.user_data);
+        if a == GROUND_TAG || b == GROUND_TAG {
+            let (other, body) = if a == GROUND_TAG {
+                (c2, context.rigid_body2)
+            } else {
+                (c1, context.rigid_body1)
+            };
+            let aabb = other.compute_aabb();
+            // How far its lowest point can come down in a step, with margin: the prediction
+            // and both skins, its speed, and its spin times its box's half diagonal.
+            let motion = body.and_then(|h| context.bodies.get(h)).map_or(0.0, |rb| {
+                rb.linvel().length() + rb.angvel().length() * aabb.half_extents().length()
+            });
+            let reach = PREDICTION + 2.0 * CONTACT_SKIN + 2.0 * motion * self.dt + 0.01;
+            return (aabb.mins.y - self.ground <= reach)
+                .then_some(SolverFlags::COMPUTE_RIGID_IMPULSES);
+        }
         if a != 0 && b != 0 {
             let (a, b) = ((a - 1) as u32, (b - 1) as u32);
-            if self.0.contains(&(a.min(b), a.max(b))) {
+            if self.held.contains(&(a.min(b), a.max(b))) {
                 return None;
             }
         }
@@ -182,6 +225,8 @@ pub(crate) struct ContactWorld {
     frozen: Vec<bool>,
     /// Mass and body-frame centre of mass of each body (rapier gives a fixed body none).
     masses: Vec<(f64, DVec3)>,
+    /// The ground's height (far below everything without one), m.
+    ground: f64,
 }
 
 impl std::fmt::Debug for ContactWorld {
@@ -228,6 +273,8 @@ impl ContactWorld {
             physics.insert(
                 RigidBodyBuilder::fixed().translation(Vector::new(0.0, g.height, 0.0)),
                 ColliderBuilder::new(SharedShape::halfspace(Vector::Y))
+                    .user_data(GROUND_TAG)
+                    .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS)
                     .friction(g.friction)
                     .restitution(g.restitution)
                     .collision_groups(InteractionGroups::new(
@@ -299,7 +346,9 @@ impl ContactWorld {
                 RigidBodyBuilder::fixed()
             } else {
                 // Asleep until the blast first loads it (or something awake touches it).
-                RigidBodyBuilder::dynamic().sleeping(true)
+                RigidBodyBuilder::dynamic()
+                    .sleeping(true)
+                    .soft_ccd_prediction(SOFT_CCD)
             };
             let builder = builder
                 .translation(to_rapier(pose.position))
@@ -345,6 +394,7 @@ impl ContactWorld {
             settling: vec![0.0; n],
             frozen: vec![false; n],
             masses,
+            ground: ground.map_or(f64::NEG_INFINITY, |g| g.height),
         };
         this.hold_touching_shards();
         Ok(this)
@@ -406,6 +456,24 @@ impl ContactWorld {
         for pair in released {
             self.held.remove(&pair);
         }
+        // Rapier never recycles the contacts of a pair with a hook: a shard whose held pairs
+        // are all released needs none.
+        let mut still_held = vec![false; self.handles.len()];
+        for &(i, j) in &self.held {
+            still_held[i as usize] = true;
+            still_held[j as usize] = true;
+        }
+        for (i, &h) in self.handles.iter().enumerate() {
+            if still_held[i] || self.setups[i].pane.is_none() {
+                continue;
+            }
+            for &c in self.physics.bodies[h].colliders() {
+                let collider = &mut self.physics.colliders[c];
+                if !collider.active_hooks().is_empty() {
+                    collider.set_active_hooks(ActiveHooks::empty());
+                }
+            }
+        }
     }
 
     /// One step of `dt`: while `world` is still loading, its loads for the step at rapier's
@@ -444,7 +512,12 @@ impl ContactWorld {
             }
         }
         self.physics.integration_parameters.dt = dt;
-        self.physics.step_with_events(&HeldApart(&self.held), &());
+        let filter = PairFilter {
+            held: &self.held,
+            ground: self.ground,
+            dt,
+        };
+        self.physics.step_with_events(&filter, &());
         self.steps += 1;
         if self.steps.is_multiple_of(8) {
             self.release_separated();
@@ -456,7 +529,12 @@ impl ContactWorld {
     /// the start. If none does, the blast loading can run in blast-core's own integrator and
     /// hand the bodies over when it ends ([`Self::take_over`]).
     pub(crate) fn touching_at_start(&mut self) -> bool {
-        self.physics.detect_collisions(&HeldApart(&self.held), &());
+        let filter = PairFilter {
+            held: &self.held,
+            ground: self.ground,
+            dt: self.physics.integration_parameters.dt,
+        };
+        self.physics.detect_collisions(&filter, &());
         let moving: HashSet<ColliderHandle> = self
             .setups
             .iter()

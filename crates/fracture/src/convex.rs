@@ -202,6 +202,125 @@ pub fn convex_pieces(
         .collect())
 }
 
+/// The vertices of `polygon` (a simple closed outline, either orientation) to keep so that the
+/// outline through them stays within `tolerance` of every dropped vertex: Douglas–Peucker on
+/// the closed outline, indices in order. For an engine's collision shape: a fragment's outline
+/// follows its cracks vertex by vertex, many nearly in line, and every vertex a convex piece
+/// keeps costs the engine's contact tests; [`convex_pieces`] of the simplified outline gives
+/// far fewer pieces.
+///
+/// The simplified outline is kept only if it is still simple (no two edges cross, no vertex
+/// on a non-adjacent edge) and turns the same way; otherwise the tolerance is halved, up to
+/// eight times, and at the last all vertices are kept. So the result is always a simple
+/// outline at most `tolerance` from the original, with at least three vertices. Deterministic.
+///
+/// A `tolerance` that is not finite and positive keeps every vertex.
+pub fn simplify_outline(polygon: &[DVec2], tolerance: f64) -> Vec<u32> {
+    let n = polygon.len();
+    let all: Vec<u32> = (0..n as u32).collect();
+    if n <= 3 || !(tolerance.is_finite() && tolerance > 0.0) {
+        return all;
+    }
+    let area = signed_area(polygon, &all);
+    let mut tol = tolerance;
+    for _ in 0..8 {
+        let kept = douglas_peucker_closed(polygon, tol * tol);
+        if kept.len() >= 3
+            && kept.len() < n
+            && signed_area(polygon, &kept) * area > 0.0
+            && is_simple(polygon, &kept)
+        {
+            return kept;
+        }
+        if kept.len() == n {
+            break;
+        }
+        tol *= 0.5;
+    }
+    all
+}
+
+/// Twice the signed area of the cycle `cycle` of `polygon`'s vertices.
+fn signed_area(polygon: &[DVec2], cycle: &[u32]) -> f64 {
+    let m = cycle.len();
+    (0..m)
+        .map(|i| polygon[cycle[i] as usize].perp_dot(polygon[cycle[(i + 1) % m] as usize]))
+        .sum()
+}
+
+/// Squared distance from `p` to the segment `[a, b]`.
+fn distance_squared_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance_squared(a + ab * t)
+}
+
+/// Douglas–Peucker on a closed outline: anchored at vertex 0 and the vertex farthest from it,
+/// each of the two chains simplified, `tol2` the squared tolerance.
+fn douglas_peucker_closed(polygon: &[DVec2], tol2: f64) -> Vec<u32> {
+    let n = polygon.len();
+    let far = (1..n)
+        .max_by(|&i, &j| {
+            polygon[0]
+                .distance_squared(polygon[i])
+                .total_cmp(&polygon[0].distance_squared(polygon[j]))
+                .then(j.cmp(&i))
+        })
+        .unwrap_or(1);
+    let mut keep = alloc::vec![false; n];
+    keep[0] = true;
+    keep[far] = true;
+    // Chains as (start, end) with end possibly n (= vertex 0 again); an explicit stack.
+    let mut stack = alloc::vec![(0usize, far), (far, n)];
+    while let Some((s, e)) = stack.pop() {
+        if e <= s + 1 {
+            continue;
+        }
+        let (a, b) = (polygon[s], polygon[e % n]);
+        let (mut worst, mut at) = (-1.0f64, s);
+        for (k, &p) in polygon.iter().enumerate().take(e).skip(s + 1) {
+            let d = distance_squared_to_segment(p, a, b);
+            if d > worst {
+                (worst, at) = (d, k);
+            }
+        }
+        if worst > tol2 {
+            keep[at] = true;
+            stack.push((s, at));
+            stack.push((at, e));
+        }
+    }
+    (0..n as u32).filter(|&i| keep[i as usize]).collect()
+}
+
+/// Whether the cycle `cycle` of `polygon`'s vertices is a simple outline: no two edges share a
+/// point except adjacent edges at their common corner.
+fn is_simple(polygon: &[DVec2], cycle: &[u32]) -> bool {
+    let m = cycle.len();
+    let at = |i: usize| polygon[cycle[i % m] as usize];
+    for i in 0..m {
+        for j in i + 1..m {
+            let adjacent = j == i + 1 || (i == 0 && j == m - 1);
+            if adjacent {
+                continue;
+            }
+            if crate::geom::segments_intersect(at(i), at(i + 1), at(j), at(j + 1)) {
+                return false;
+            }
+        }
+    }
+    // Adjacent edges that fold back onto each other (a spike of zero width).
+    (0..m).all(|i| {
+        let (a, b, c) = (at(i), at(i + 1), at(i + 2));
+        cross(a, b, c) != 0.0 || (b - a).dot(c - b) > 0.0
+    })
+}
+
 /// `p` (with edge `a → b`) and `q` (with edge `b → a`) joined along that edge, counter-clockwise.
 fn merge(p: &[u32], q: &[u32], a: u32, b: u32) -> Vec<u32> {
     let rotate = |cycle: &[u32], start: u32| -> Vec<u32> {
@@ -247,6 +366,151 @@ mod tests {
                 piece[(k + 1) % m]
             );
         }
+    }
+
+    /// Distance from `p` to the closed outline through `cycle`.
+    fn distance_to_outline(polygon: &[DVec2], cycle: &[u32], p: DVec2) -> f64 {
+        let m = cycle.len();
+        (0..m)
+            .map(|i| {
+                let (a, b) = (
+                    polygon[cycle[i] as usize],
+                    polygon[cycle[(i + 1) % m] as usize],
+                );
+                let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+                p.distance(a + (b - a) * t)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether two non-adjacent edges of the outline through `cycle` cross or touch (checked
+    /// by sampling, independently of the module's predicate).
+    fn self_touches(polygon: &[DVec2], cycle: &[u32]) -> bool {
+        let m = cycle.len();
+        let edge = |i: usize| {
+            (
+                polygon[cycle[i % m] as usize],
+                polygon[cycle[(i + 1) % m] as usize],
+            )
+        };
+        for i in 0..m {
+            for j in i + 2..m {
+                if i == 0 && j == m - 1 {
+                    continue;
+                }
+                let ((a, b), (c, d)) = (edge(i), edge(j));
+                // Solve a + s (b - a) = c + t (d - c).
+                let den = (b - a).perp_dot(d - c);
+                if den == 0.0 {
+                    continue;
+                }
+                let s = (c - a).perp_dot(d - c) / den;
+                let t = (c - a).perp_dot(b - a) / den;
+                if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    #[test]
+    fn collinear_vertices_are_dropped_and_corners_kept() {
+        // A 2 x 1 rectangle with 10 vertices on every edge.
+        let mut square = Vec::new();
+        for (from, to) in [
+            (DVec2::new(0.0, 0.0), DVec2::new(2.0, 0.0)),
+            (DVec2::new(2.0, 0.0), DVec2::new(2.0, 1.0)),
+            (DVec2::new(2.0, 1.0), DVec2::new(0.0, 1.0)),
+            (DVec2::new(0.0, 1.0), DVec2::new(0.0, 0.0)),
+        ] {
+            for k in 0..10 {
+                square.push(from.lerp(to, f64::from(k) / 10.0));
+            }
+        }
+        let kept = simplify_outline(&square, 1e-6);
+        assert_eq!(kept, [0, 10, 20, 30]);
+        assert!((area(&square, &kept) - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_rough_outline_stays_within_tolerance_simple_and_turning_the_same_way() {
+        // A circle of radius 0.05 m with 400 vertices and 0.3 mm of deterministic roughness.
+        let n = 400;
+        let rough: Vec<DVec2> = (0..n)
+            .map(|i| {
+                let t = core::f64::consts::TAU * f64::from(i) / f64::from(n);
+                let r = 0.05 + 3e-4 * crate::math::sin(f64::from(i) * 2.7);
+                DVec2::new(r * crate::math::cos(t), r * crate::math::sin(t))
+            })
+            .collect();
+        for tolerance in [1e-4, 1e-3, 5e-3] {
+            let kept = simplify_outline(&rough, tolerance);
+            // Below the roughness most vertices stay; above it, few.
+            let most = if tolerance < 3e-4 {
+                rough.len()
+            } else {
+                rough.len() / 4
+            };
+            assert!(kept.len() >= 3 && kept.len() < most, "{}", kept.len());
+            assert!(kept.windows(2).all(|w| w[0] < w[1]), "in order");
+            for p in &rough {
+                let d = distance_to_outline(&rough, &kept, *p);
+                assert!(d <= tolerance * (1.0 + 1e-9), "{d} > {tolerance}");
+            }
+            assert!(!self_touches(&rough, &kept));
+            assert!(area(&rough, &kept) > 0.0);
+        }
+        // Clockwise input stays clockwise.
+        let reversed: Vec<DVec2> = rough.iter().rev().copied().collect();
+        let kept = simplify_outline(&reversed, 1e-3);
+        assert!(area(&reversed, &kept) < 0.0);
+    }
+
+    #[test]
+    fn a_simplification_that_would_cross_itself_is_refined() {
+        // A shallow V along the bottom, 0.1 deep, and a slot from the top whose end comes
+        // within 5 cm of the V's flanks. At a tolerance of 0.12 Douglas-Peucker drops the V's
+        // corner, and the straightened bottom edge crosses the slot.
+        let slot = [
+            DVec2::new(0.0, 0.1),
+            DVec2::new(0.5, 0.0),
+            DVec2::new(1.0, 0.1),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(0.52, 1.0),
+            DVec2::new(0.52, 0.05),
+            DVec2::new(0.48, 0.05),
+            DVec2::new(0.48, 1.0),
+            DVec2::new(0.0, 1.0),
+        ];
+        let all: Vec<u32> = (0..slot.len() as u32).collect();
+        assert!(!self_touches(&slot, &all));
+        let plain = douglas_peucker_closed(&slot, 0.12 * 0.12);
+        assert!(
+            !plain.contains(&1) && self_touches(&slot, &plain),
+            "{plain:?}"
+        );
+        let kept = simplify_outline(&slot, 0.12);
+        assert!(!self_touches(&slot, &kept), "{kept:?}");
+        assert!(kept.contains(&1));
+        assert!(area(&slot, &kept) > 0.0);
+    }
+
+    #[test]
+    fn no_usable_tolerance_keeps_every_vertex() {
+        let triangle = [DVec2::ZERO, DVec2::X, DVec2::Y];
+        assert_eq!(simplify_outline(&triangle, 1.0), [0, 1, 2]);
+        let square = [
+            DVec2::ZERO,
+            DVec2::new(0.5, 0.0),
+            DVec2::X,
+            DVec2::ONE,
+            DVec2::Y,
+        ];
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(simplify_outline(&square, bad), [0, 1, 2, 3, 4]);
+        }
+        assert_eq!(simplify_outline(&square, 1e-9), [0, 2, 3, 4]);
     }
 
     #[test]
