@@ -31,6 +31,7 @@ struct Charge {
     mass: Option<Num>,
     explosive: Option<Explosive>,
     burst: Option<u8>,
+    detonation_time: Option<Num>,
 }
 
 #[derive(Arbitrary, Debug)]
@@ -80,6 +81,8 @@ struct Object {
 struct Simulation {
     dt: Option<Num>,
     ballistic_dt: Option<Num>,
+    contact_dt: Option<Num>,
+    contacts: Option<Contacts>,
     duration: Option<Num>,
     gravity: Option<[Num; 3]>,
     air_density: Option<Num>,
@@ -89,11 +92,25 @@ struct Simulation {
 }
 
 #[derive(Arbitrary, Debug)]
+enum Contacts {
+    Named(u8),
+    Any(String),
+}
+
+#[derive(Arbitrary, Debug)]
+struct Ground {
+    height: Option<Num>,
+    friction: Option<Num>,
+    restitution: Option<Num>,
+}
+
+#[derive(Arbitrary, Debug)]
 struct Scene {
     name: Option<Name>,
     charges: Vec<Charge>,
     objects: Vec<Object>,
     simulation: Option<Simulation>,
+    ground: Option<Ground>,
     fps: Option<Num>,
     pattern_png: Option<bool>,
     unknown_field: Option<String>,
@@ -150,6 +167,7 @@ const EXPLOSIVES: [&str; 9] = [
     "TNT",
 ];
 const BURSTS: [&str; 3] = ["free-air", "surface", "sideways"];
+const CONTACTS: [&str; 4] = ["full", "ground", "none", "Full"];
 const ANGLES: [&str; 4] = [
     "branch_angle_deg",
     "angle_variation_deg",
@@ -189,6 +207,11 @@ fn render(s: &Scene) -> String {
             "burst",
             c.burst
                 .map(|b| string(BURSTS[usize::from(b) % BURSTS.len()])),
+        );
+        field(
+            &mut t,
+            "detonation_time",
+            c.detonation_time.map(|n| float(n.get())),
         );
     }
     for o in &s.objects {
@@ -264,6 +287,15 @@ fn render(s: &Scene) -> String {
             "ballistic_dt",
             sim.ballistic_dt.map(|n| float(n.get())),
         );
+        field(&mut t, "contact_dt", sim.contact_dt.map(|n| float(n.get())));
+        field(
+            &mut t,
+            "contacts",
+            sim.contacts.as_ref().map(|c| match c {
+                Contacts::Named(k) => string(CONTACTS[usize::from(*k) % CONTACTS.len()]),
+                Contacts::Any(n) => string(n),
+            }),
+        );
         field(&mut t, "duration", sim.duration.map(|n| float(n.get())));
         field(&mut t, "gravity", sim.gravity.map(|p| array(&p)));
         field(
@@ -274,6 +306,12 @@ fn render(s: &Scene) -> String {
         field(&mut t, "damping", sim.damping.map(|n| float(n.get())));
         field(&mut t, "occlusion", sim.occlusion.map(|b| b.to_string()));
         field(&mut t, "seed", sim.seed.map(|n| n.to_string()));
+    }
+    if let Some(g) = &s.ground {
+        t.push_str("[ground]\n");
+        field(&mut t, "height", g.height.map(|n| float(n.get())));
+        field(&mut t, "friction", g.friction.map(|n| float(n.get())));
+        field(&mut t, "restitution", g.restitution.map(|n| float(n.get())));
     }
     if s.fps.is_some() || s.pattern_png.is_some() {
         t.push_str("[output]\n");

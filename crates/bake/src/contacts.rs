@@ -22,7 +22,7 @@
 //!   nearly collinear vertices, and every corner costs contact tests), cut into convex pieces
 //!   of at most four corners each (Hertel–Mehlhorn on its triangulation,
 //!   [`fracture::convex`]); slivers under [`SLIVER_AREA`] as their box. The mass properties
-//!   are the exact fragment's, whatever the collider. On `window-landing` this is 1,201
+//!   are the exact fragment's, whatever the collider. On `window` this is 1,201
 //!   pieces for 269 shards (4,477 unsimplified) and a bake 4 times faster.
 //!
 //! Shards of one pane start edge to edge. A pair of them whose boxes come within the contact
@@ -38,7 +38,7 @@
 //! `hold_until_struck`): a wall of loose bricks stands until the front arrives, a pane stays in
 //! its frame. Rapier wakes a sleeping body that something awake touches.
 //!
-//! Rapier's settings, each measured on `window-landing`:
+//! Rapier's settings, each measured on `window`:
 //! - length unit 0.1 m (its tolerances fit shards millimetres thick);
 //! - contacts predicted 1 cm ahead, at steps of `contact_dt` (1/480 s): a shard landing at
 //!   5 m/s dips at most 7 mm into the floor (2 cm at 1/240 s);

@@ -316,11 +316,10 @@ pub struct SimulationSpec {
     /// Time step once every body is ballistic, s, without contacts. Default 1e-3.
     pub ballistic_dt: f64,
     /// Time step of the contact solver once every body has finished loading, s. Default
-    /// 1/480: shards landing at 5 m/s then dip under 5 mm into the floor, at 1/240 up to 2 cm
+    /// 1/480: shards landing at 5 m/s then dip under 7 mm into the floor, at 1/240 up to 2 cm
     /// (during loading the contacts run at `dt`).
     pub contact_dt: f64,
-    /// What moving bodies collide with. Default [`Contacts::None`] for now (the contact
-    /// simulation is new; see [`Contacts`]).
+    /// What moving bodies collide with. Default [`Contacts::Full`].
     pub contacts: Contacts,
     /// Longest animation, s. With contacts the animation ends earlier, once every moving body
     /// has come to rest. Default 5 with contacts, 1 without.
@@ -343,7 +342,7 @@ impl Default for SimulationSpec {
             dt: 2e-5,
             ballistic_dt: 1e-3,
             contact_dt: 1.0 / 480.0,
-            contacts: Contacts::None,
+            contacts: Contacts::Full,
             duration: None,
             gravity: [0.0, -9.81, 0.0],
             air_density: 1.225,
@@ -367,20 +366,19 @@ impl SimulationSpec {
 /// What the moving bodies collide with once the blast has set them moving (`[simulation]
 /// contacts`). The blast loading is the same in every mode.
 ///
-/// The default is still `"none"`: with `"full"` the default window's shards land and pile up,
-/// but a few small ones keep rocking on the ground (rapier 0.36's contacts of thin prisms), so
-/// the animation runs to `duration` instead of ending at rest, and the bake takes about 9 s
-/// instead of 0.2 s. `crate::contacts` has the details.
+/// The default is `"full"`. `"none"` is the paper's ballistic flight, 20 times cheaper (the
+/// default window: 0.15 s against about 3 s, which includes the 2.7 s the shards take to
+/// settle). `crate::contacts` has the details.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum Contacts {
     /// Everything: the ground, the fixed objects and each other (rapier3d).
+    #[default]
     Full,
     /// The ground only: bodies pass through the fixed objects and each other.
     Ground,
     /// Nothing: the paper's ballistic flight (blast-core's own integrator; the no_std
     /// reference), through the ground too.
-    #[default]
     None,
 }
 
@@ -430,7 +428,7 @@ impl Default for OutputSpec {
 pub const BUILT_IN: &[(&str, &str)] = &[
     (
         "window",
-        "a glass pane in a frame in a wall, broken by the blast pressure it feels (default)",
+        "a glass pane in a frame in a wall, broken by the blast pressure it feels; the shards land on the floor, pile up and come to rest (default)",
     ),
     (
         "window-manual",
@@ -448,10 +446,6 @@ pub const BUILT_IN: &[(&str, &str)] = &[
         "brick-wall",
         "a wall of individual bricks blown apart, blast shadows on (the paper's Fig. 7)",
     ),
-    (
-        "window-landing",
-        "the window with contacts (rapier3d): the shards land on the floor, slide and pile up",
-    ),
 ];
 
 /// The TOML text of a built-in scene.
@@ -464,7 +458,6 @@ pub fn built_in_source(name: &str) -> Option<&'static str> {
         )),
         "brick-wall" => Some(include_str!("../../../assets/scenes/brick-wall.toml")),
         "two-charges" => Some(include_str!("../../../assets/scenes/two-charges.toml")),
-        "window-landing" => Some(include_str!("../../../assets/scenes/window-landing.toml")),
         _ => None,
     }
 }

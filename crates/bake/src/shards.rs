@@ -70,7 +70,7 @@ pub(crate) struct ShardBody {
     pub pieces: Vec<Vec<DVec3>>,
 }
 
-/// The most corners of a convex piece of a shard's collider. Measured on the `window-landing`
+/// The most corners of a convex piece of a shard's collider. Measured on the `window`
 /// scene with rapier 0.36: the deepest dip of any shard into the floor on landing is 4 mm with
 /// four corners, 16 mm with six and 21 mm uncapped (which is twice as fast).
 pub(crate) const MAX_PIECE_CORNERS: usize = 4;

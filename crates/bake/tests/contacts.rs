@@ -1,4 +1,4 @@
-//! The contact simulation (`[simulation] contacts`), on the built-in `window-landing` scene:
+//! The contact simulation (`[simulation] contacts`), on the built-in `window` scene:
 //! the shards land on the floor and stay above it, pass through neither the frame nor the
 //! wall, lose energy once the blast is over and come to rest; and they leave the blast with
 //! the velocities and the momentum of the ballistic reference (`contacts = "none"`).
@@ -9,7 +9,7 @@ use bake::{Baked, Overrides, simulate};
 use blast_core::glam::DVec3;
 
 fn landing(contacts: Contacts, seconds: Option<f64>) -> Baked {
-    let mut scene = LoadedScene::open("window-landing").unwrap();
+    let mut scene = LoadedScene::open("window").unwrap();
     scene.scene.simulation.contacts = contacts;
     simulate(
         &scene,

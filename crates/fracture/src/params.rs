@@ -39,7 +39,9 @@ pub struct FractureParams {
     /// outline's area centroid, which must then be inside the outline.
     pub origins: Vec<DVec2>,
     /// Direction of the initial micro-crack in degrees counter-clockwise from +x, in
-    /// `[-360, 360]`. `None` (the default) draws each tree's direction uniformly from the seed.
+    /// `[-360, 360]`. `None` (the default) draws each tree's direction uniformly from the seed;
+    /// a drawn line through an origin that leaves the outline within `crack_length / 2` on
+    /// both sides (an origin in a corner) is turned by a right angle, so that it enters.
     pub direction_deg: Option<f64>,
     /// Branch angle in degrees, in `(0, 180)`: the angle **between the two children** of a fork
     /// (each turns by half of it from the parent). The paper's Figs 9 and 10 use 25° and 35°.

@@ -469,11 +469,11 @@ fn changed_fraction(a: &image::RgbaImage, b: &image::RgbaImage, mask: [u32; 2]) 
 
 /// Issue 16 §4: the contact sheet shows what happened. The camera frames the moving shards,
 /// not the static wall and the charge, so between the first and the last tile (the pane whole,
-/// then gone from its frame) a good part of the picture changes. Before the fix, framed on the
-/// whole rest scene, 0.14 % of a side tile and 0.35 % of a front tile changed; now about 3 %
-/// and 5.5 %. The side view's bound is lower because in a side view the pane is seen nearly
-/// edge-on, and by the last frame (600 ms) most shards have fallen through the ground plane
-/// (no contacts in this scene; the median shard is 0.38 m below it), and the plane hides them.
+/// then gone from its frame and its shards lying on the floor) a part of the picture changes.
+/// Framed on the whole rest scene, 0.14 % of a side tile and 0.35 % of a front tile changed.
+/// With contacts (the default window) the side view sees the pane nearly edge-on and the
+/// shards flat on the floor, so little of it changes: 1.2 % measured (the front: 5.3 %), the
+/// bounds 0.8 % and 4 %.
 #[test]
 fn the_window_side_sheet_shows_the_shards_move() {
     let scene = LoadedScene::open("window").unwrap();
@@ -497,9 +497,9 @@ fn the_window_side_sheet_shows_the_shards_move() {
         };
         let labels = viewer::render::label::size("t = 000.0 ms", 2);
         let f = changed_fraction(&crop(0), &crop(5), labels);
-        // Headroom under the measured 3.1 % and 5.2 % (lavapipe and llvmpipe alike).
+        // Headroom under the measured values (lavapipe and llvmpipe alike).
         let bound = match view {
-            View::Side => 0.025,
+            View::Side => 0.008,
             _ => 0.04,
         };
         eprintln!(

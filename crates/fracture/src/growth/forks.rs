@@ -9,6 +9,7 @@ use alloc::vec::Vec;
 use glam::DVec2;
 
 use super::{NewEdge, Run};
+use crate::Outline;
 use crate::geom::{rotate, unit_at};
 use crate::params::{ForkChoice, FractureParams};
 use crate::pattern::{CrackEnd, NONE};
@@ -79,6 +80,7 @@ impl Trees {
         rng: &mut PatternRng,
         origins: &[DVec2],
         params: &FractureParams,
+        outline: &Outline,
     ) {
         let Self {
             branches,
@@ -91,11 +93,25 @@ impl Trees {
         tree_alive.clear();
         queues.clear();
         for (t, &o) in origins.iter().enumerate() {
-            let angle = match params.direction_deg {
-                Some(d) => d.to_radians(),
-                None => rng.unit() * core::f64::consts::TAU,
+            let d = match params.direction_deg {
+                Some(deg) => unit_at(deg.to_radians()),
+                None => {
+                    // A drawn direction must enter the pane: at an origin in a corner (a
+                    // charge off the pane's corner) half of all lines through it leave on both
+                    // sides at once, and the pane would not break. Such a line is turned by a
+                    // right angle, which enters (for a convex corner). Elsewhere nothing
+                    // changes.
+                    let d = unit_at(rng.unit() * core::f64::consts::TAU);
+                    let s = 0.5 * params.crack_length;
+                    let enters =
+                        |d: DVec2| outline.contains(o + s * d) || outline.contains(o - s * d);
+                    if enters(d) || !enters(d.perp()) {
+                        d
+                    } else {
+                        d.perp()
+                    }
+                }
             };
-            let d = unit_at(angle);
             let v = run.vertex(o);
             let e1 = run.edges.len() as u32;
             let b1 = branches.len() as u32;

@@ -395,7 +395,7 @@ impl GrowthScratch {
         let mut rng = PatternRng::new(params.seed);
         let trees = &mut self.trees;
         // Round 0 (growth time 0 to a_c / 2): the micro-cracks' halves grow to a_c / 2.
-        trees.plant(&mut run, &mut rng, &origins, params);
+        trees.plant(&mut run, &mut rng, &origins, params, outline);
         let end0 = round_end(0, a_c);
         run.extend_due(0, end0, &mut trees.branches);
         run.run_until(end0, &mut trees.branches);

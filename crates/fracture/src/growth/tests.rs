@@ -252,3 +252,54 @@ fn a_fine_grid_allocates_only_what_the_cracks_touch() {
         m.bytes
     );
 }
+
+#[test]
+fn a_pattern_from_a_corner_grows_into_the_pane_whatever_the_seed() {
+    // A charge off a pane's corner puts the origin half a cell inside that corner. Half of
+    // all lines through such a point leave the pane on both sides at once; the drawn first
+    // direction must still enter it, for every seed and every corner, and the pattern be as
+    // rich as one from the middle of an edge.
+    let (w, h) = (1.2, 1.2);
+    let o = Outline::rectangle(w, h).unwrap();
+    let cell = w / 512.0;
+    let inset = 0.5 * cell;
+    let corners = [
+        DVec2::new(inset, inset),
+        DVec2::new(w - inset, inset),
+        DVec2::new(inset, h - inset),
+        DVec2::new(w - inset, h - inset),
+    ];
+    let mut f = Fracturer::new();
+    let edge = f
+        .grow(
+            &o,
+            &FractureParams {
+                crack_length: 0.02,
+                origins: vec![DVec2::new(inset, 0.5 * h)],
+                grid_resolution: 512,
+                direction_deg: None,
+                ..FractureParams::DEFAULT
+            },
+        )
+        .unwrap()
+        .cracks()
+        .len();
+    assert!(edge > 50, "{edge} cracks from an edge");
+    for corner in corners {
+        for seed in 1..=8 {
+            let p = FractureParams {
+                crack_length: 0.02,
+                origins: vec![corner],
+                grid_resolution: 512,
+                direction_deg: None,
+                seed,
+                ..FractureParams::DEFAULT
+            };
+            let cracks = f.grow(&o, &p).unwrap().cracks().len();
+            assert!(
+                cracks * 3 > edge,
+                "corner {corner}, seed {seed}: {cracks} cracks (from an edge: {edge})"
+            );
+        }
+    }
+}

@@ -346,7 +346,7 @@ mod tests {
     #[test]
     fn the_contacts_switch_reaches_the_simulation_and_the_floor_is_the_scenes() {
         let mut blast = BlastMode::default();
-        blast.open_scene("window-landing").unwrap();
+        blast.open_scene("window").unwrap();
         assert_eq!(blast.knobs.unwrap().contacts, Contacts::Full);
         blast.knobs.as_mut().unwrap().contacts = Contacts::Ground;
         let tuned = blast.tuned_scene().unwrap();
@@ -375,7 +375,7 @@ mod tests {
             blast.model.as_ref().unwrap().ground.is_none(),
             "the scene's floor"
         );
-        blast.open_scene("window").unwrap();
+        blast.open_scene("window-manual").unwrap();
         assert_eq!(blast.knobs.unwrap().contacts, Contacts::None);
     }
 }
