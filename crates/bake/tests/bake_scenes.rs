@@ -319,6 +319,7 @@ fn bad_input_exits_2_with_one_line_and_writes_nothing() {
         (&["--scene", "late-nan.toml"], "charges[1].detonation_time"),
         (&["--fps", "0"], "--fps"),
         (&["--duration", "-1"], "--duration"),
+        (&["--contacts", "some"], "--contacts"),
         (&["--seed", "x"], "--seed"),
         (&["--frames", "0"], "--frames"),
         (&["--frames", "6", "--view", "top"], "--view"),
@@ -492,4 +493,16 @@ fn a_gltf_mesh_becomes_a_rigid_body_with_its_own_mass() {
     // Pushed away from the charge (towards −z).
     let last = b.bodies[0].poses.last().unwrap().position;
     assert!(last.z < -1e-3, "{last:?}");
+}
+
+/// `--contacts` overrides the scene's: the default window flies ballistically with `none`
+/// (through the floor, for the paper's 1 s at most), and lands with the default.
+#[test]
+fn the_contacts_option_overrides_the_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, out, err) = bake_cli(dir.path(), &["--contacts", "none", "--fps", "30"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("contacts: none (ballistic flight)"), "{out}");
+    assert!(out.contains("over 1.00 s"), "{out}");
+    assert!(dir.path().join("out/window.glb").exists());
 }

@@ -29,6 +29,10 @@ pub struct BakeArgs {
     /// Animation length in seconds, up to 60 (overrides the scene's).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub duration: Option<f64>,
+    /// What the moving bodies collide with: full, ground or none (the paper's ballistic
+    /// flight, about 20 times cheaper). Overrides the scene's `[simulation] contacts`.
+    #[arg(long, value_name = "KIND", allow_hyphen_values = true)]
+    pub contacts: Option<String>,
     /// Print nothing but errors.
     #[arg(long)]
     pub quiet: bool,
@@ -100,7 +104,23 @@ impl BakeArgs {
             })?),
             None => None,
         };
-        let scene = LoadedScene::open(&self.scene)?;
+        let contacts = match self.contacts.as_deref() {
+            None => None,
+            Some("full") => Some(Contacts::Full),
+            Some("ground") => Some(Contacts::Ground),
+            Some("none") => Some(Contacts::None),
+            Some(other) => {
+                return Err(BakeError::argument(
+                    "--contacts",
+                    other,
+                    "full, ground or none",
+                ));
+            }
+        };
+        let mut scene = LoadedScene::open(&self.scene)?;
+        if let Some(contacts) = contacts {
+            scene.scene.simulation.contacts = contacts;
+        }
         let overrides = Overrides {
             seed: self.seed,
             fps: self.fps,
