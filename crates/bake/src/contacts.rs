@@ -7,10 +7,14 @@
 //!   its frame), the loading runs in the world's own integrator, exactly as with
 //!   `contacts = "none"`, and rapier takes every body over (pose and velocities) when the last
 //!   pulse has ended: a shard leaves the blast with its ballistic velocity, bit for bit.
-//! - Otherwise (a stacked wall, bricks on the ground) rapier integrates during the loading too:
-//!   each loading step the world computes the loads at rapier's poses
-//!   ([`World::step_loading`]) and each body's impulse and angular impulse go into its rapier
-//!   body before rapier's step.
+//! - Otherwise (a stacked wall, bricks on the ground) rapier integrates during the loading too,
+//!   in steps of [`crate::pipeline::LOADING_CONTACT_DT`] (0.5 ms): within each, the world
+//!   advances the blast at its own `dt` at the poses of rapier's last step
+//!   ([`World::step_loading`]; the front, the strikes and the pulse integrals exact as ever),
+//!   and each body's impulse and angular impulse summed over them go into its rapier body
+//!   before rapier's step. A body then takes the blast's impulse up to 0.5 ms early and is
+//!   loaded at a pose up to 0.5 ms old: a brick at 19 m/s is 1 cm off. Rapier at every
+//!   loading step (20 µs) cost the brick wall 40 % more and a facade 4 times more.
 //!
 //! What collides, and as what:
 //! - the ground (`[ground]`): a half-space, so nothing tunnels through it;
@@ -476,16 +480,20 @@ impl ContactWorld {
         }
     }
 
-    /// One step of `dt`: while `world` is still loading, its loads for the step at rapier's
-    /// poses go into the rapier bodies first.
+    /// One rapier step of `dt`. While `world` is still loading (`loading` is then the blast's
+    /// own step), the world first advances the blast over the same `dt` in steps of at most
+    /// `loading`, at rapier's poses, and the impulses it gives each body over them go into its
+    /// rapier body; the world's loading stops early once it has ended. Returns the time
+    /// stepped.
     pub(crate) fn step(
         &mut self,
         scene: &str,
         world: &mut World,
         dt: f64,
-        loading: bool,
-    ) -> Result<(), BakeError> {
-        if loading {
+        loading: Option<f64>,
+    ) -> Result<f64, BakeError> {
+        let mut dt = dt;
+        if let Some(fine) = loading {
             for (setup, &h) in self.setups.iter().zip(&self.handles) {
                 if setup.fixed {
                     continue;
@@ -496,19 +504,33 @@ impl ContactWorld {
                     .map_err(|e| BakeError::blast(scene, "simulation", e))?;
                 target.set_pose(pose);
             }
-            let loads = world
-                .step_loading(dt)
-                .map_err(|e| BakeError::blast(scene, "simulation", e))?;
-            for (setup, &h) in self.setups.iter().zip(&self.handles) {
-                let load = loads[setup.world_index];
-                if setup.fixed
-                    || (load.impulse == DVec3::ZERO && load.angular_impulse == DVec3::ZERO)
-                {
+            let n = (dt / fine).ceil().max(1.0);
+            let h = dt / n;
+            let mut sums = vec![(DVec3::ZERO, DVec3::ZERO); self.setups.len()];
+            let mut taken = 0.0;
+            for _ in 0..n as usize {
+                let loads = world
+                    .step_loading(h)
+                    .map_err(|e| BakeError::blast(scene, "simulation", e))?;
+                for (sum, setup) in sums.iter_mut().zip(&self.setups) {
+                    let load = loads[setup.world_index];
+                    sum.0 += load.impulse;
+                    sum.1 += load.angular_impulse;
+                }
+                taken += h;
+                if world.all_loaded() {
+                    break;
+                }
+            }
+            dt = taken;
+            for ((setup, &h), (impulse, angular)) in self.setups.iter().zip(&self.handles).zip(sums)
+            {
+                if setup.fixed || (impulse == DVec3::ZERO && angular == DVec3::ZERO) {
                     continue;
                 }
                 let body = &mut self.physics.bodies[h];
-                body.apply_impulse(to_rapier(load.impulse), true);
-                body.apply_torque_impulse(to_rapier(load.angular_impulse), true);
+                body.apply_impulse(to_rapier(impulse), true);
+                body.apply_torque_impulse(to_rapier(angular), true);
             }
         }
         self.physics.integration_parameters.dt = dt;
@@ -522,7 +544,7 @@ impl ContactWorld {
         if self.steps.is_multiple_of(8) {
             self.release_separated();
         }
-        Ok(())
+        Ok(dt)
     }
 
     /// Whether any moving body touches the ground or another moving body (not a held pair) at

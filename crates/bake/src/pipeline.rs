@@ -747,6 +747,10 @@ fn world_energy(world: &World, bodies: &[BakedBody], ground: f64) -> f64 {
 
 /// How long every moving body must stay slow to count as at rest, s.
 const REST_HOLD: f64 = 0.25;
+/// With contacts during the loading (bodies touching at the start), rapier's step while the
+/// blast still loads, s: the world integrates the pulses at `dt` within it, at the poses of
+/// rapier's last step, and rapier gets each body's summed impulse (see `crate::contacts`).
+pub const LOADING_CONTACT_DT: f64 = 5e-4;
 
 /// What the contact simulation of a bake measured ([`Baked::contacts`]).
 #[derive(Clone, Debug, PartialEq)]
@@ -806,13 +810,12 @@ fn run_contacts(
             }
             let loading = !world.all_loaded();
             let dt = if loading {
-                sim_spec.dt
+                sim_spec.contact_dt.min(LOADING_CONTACT_DT).max(sim_spec.dt)
             } else {
                 sim_spec.contact_dt
             };
             let dt = dt.min(t - time).max(1e-9);
-            contact.step(&scene.source, world, dt, loading)?;
-            time += dt;
+            time += contact.step(&scene.source, world, dt, loading.then_some(sim_spec.dt))?;
             if loading {
                 note_finished(world, bodies, &mut loaded_seen, |i, _| {
                     contact.velocity(i).length()

@@ -3,10 +3,16 @@
 use alloc::vec::Vec;
 use core::cmp::{Ordering, Reverse};
 
+use glam::DVec3;
+
 use super::active::Active;
+use super::occlusion::ShadowGrid;
 use super::{BlastLoader, FrontModel, panel_pulse};
 use crate::BlastError;
 use crate::body::{Pose, front_half_size};
+
+/// Struck panels times bodies above which a step's blast shadows use a [`ShadowGrid`].
+const GRID_WORTH: usize = 4096;
 
 /// Starting scaled radius of the predictor–corrector front, m/kg^(1/3): inside every fit (below
 /// Z ≈ 0.2 the fitted U is 4–5 % low).
@@ -87,8 +93,21 @@ impl BlastLoader {
         // Every struck panel is activated or retired, even after one fails, so that the loader
         // stays consistent; the first error is returned once the step is complete.
         let mut result = Ok(());
+        // Blast shadows test each struck panel's line of sight against every other body: with
+        // many of both, against those whose boxes a grid says it passes (the same answer).
+        let grid =
+            (self.params.occlusion && struck.len() * self.slots.len() > GRID_WORTH).then(|| {
+                let ends: Vec<DVec3> = struck
+                    .iter()
+                    .filter_map(|&(slot, panel, _)| {
+                        let b = self.slots[slot as usize].body.as_ref()?;
+                        Some(poses[slot as usize].transform_point(b.panels[panel as usize].centre))
+                    })
+                    .collect();
+                self.shadow_grid(poses, &ends)
+            });
         for &(slot, panel, time) in &struck {
-            if let Err(e) = self.activate(slot, panel, time, poses) {
+            if let Err(e) = self.activate(slot, panel, time, poses, grid.as_ref()) {
                 if result.is_ok() {
                     result = Err(e);
                 }
@@ -138,6 +157,7 @@ impl BlastLoader {
         local: u32,
         time: f64,
         poses: &[Pose],
+        grid: Option<&ShadowGrid>,
     ) -> Result<(), BlastError> {
         let (si, li) = (slot as usize, local as usize);
         let pose = poses[si];
@@ -154,7 +174,7 @@ impl BlastLoader {
                 front_half_size(&b.outline, pose.rotation, dir)
             }
         };
-        let shadowed = self.params.occlusion && self.occluded(si, centre, poses);
+        let shadowed = self.params.occlusion && self.occluded(si, centre, poses, grid);
         let pulse = panel_pulse(&self.charge, &self.params, centre, normal, s, shadowed);
         let Some(b) = self.slots[si].body.as_mut() else {
             return Ok(());

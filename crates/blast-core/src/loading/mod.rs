@@ -68,7 +68,11 @@
 //! **shadowed**: diffraction around the obstacle still loads it, but without reflection or
 //! stagnation build-up, so its pulse is the one computed with `C_r = 1` (side-on), scaled by
 //! [`LoadingParams::shadow_factor`] (default 0.5). Self-shadowing of concave bodies is not
-//! modelled (only front faces load, which covers convex bodies).
+//! modelled (only front faces load, which covers convex bodies). When a step strikes many
+//! panels among many bodies, a uniform grid of the bodies' world boxes picks the bodies a
+//! segment passes (a 3D grid walk) and only those are tested: the same answer as testing
+//! every body (tested), at a cost that no longer grows with panels × bodies (a facade of
+//! 5,800 bodies: 3× faster over its loading).
 //!
 //! # The engine API: bodies by handle
 //!
