@@ -45,7 +45,7 @@
 //! Rapier's settings, each measured on `window`:
 //! - length unit 0.1 m (its tolerances fit shards millimetres thick);
 //! - contacts predicted 1 cm ahead, at steps of `contact_dt` (1/480 s): a shard landing at
-//!   5 m/s dips at most 7 mm into the floor (2 cm at 1/240 s);
+//!   5 m/s dips at most 8 mm into the floor (2 cm at 1/240 s);
 //! - no swept CCD: rapier 0.36's sweeps recompute each piece's mass properties and took 40 %
 //!   of the run, and the half-space ground cannot be tunnelled through; rapier's soft CCD
 //!   instead (contacts predicted up to [`SOFT_CCD`] ahead along a body's motion);
@@ -53,7 +53,9 @@
 //!   touches anything;
 //! - a body touching something whose centre stays under [`SETTLE_SPEED`] for [`SETTLE_TIME`]
 //!   is frozen (made fixed): nothing moves it again. Without this a few small shards keep
-//!   turning on the spot for ever and the animation never ends.
+//!   turning on the spot for ever and the animation never ends;
+//! - no speed cap (rapier's default, 400 length units a second, is 40 m/s at our unit);
+//! - no still-air drag: the paper's air resistance acts in the ballistic flight only.
 //!
 //! The animation ends when every moving body is frozen, asleep or slower than [`REST_SPEED`]
 //! for a quarter of a second, at most at `duration`.
@@ -269,6 +271,11 @@ impl ContactWorld {
         // took 40 % of the run): the ground is a half-space nothing tunnels through, and the
         // speculative contacts above catch the frame, the wall and the other shards.
         physics.integration_parameters.max_ccd_substeps = 0;
+        // Rapier caps every body's speed at 400 length units a second: 40 m/s at a unit of
+        // 0.1 m, slower than the shards of a charge close by. No cap.
+        physics
+            .integration_parameters
+            .normalized_max_linear_velocity = f64::MAX;
         let moving_filter = match contacts {
             Contacts::Full => GROUND | FIXED | MOVING,
             Contacts::Ground | Contacts::None => GROUND,

@@ -446,6 +446,10 @@ pub const BUILT_IN: &[(&str, &str)] = &[
         "brick-wall",
         "a wall of individual bricks blown apart, blast shadows on (the paper's Fig. 7)",
     ),
+    (
+        "facade",
+        "a building front: 12 windows and 1,368 loose bricks, 100 kg of TNT 12 m away on the street",
+    ),
 ];
 
 /// The TOML text of a built-in scene.
@@ -458,6 +462,7 @@ pub fn built_in_source(name: &str) -> Option<&'static str> {
         )),
         "brick-wall" => Some(include_str!("../../../assets/scenes/brick-wall.toml")),
         "two-charges" => Some(include_str!("../../../assets/scenes/two-charges.toml")),
+        "facade" => Some(include_str!("../../../assets/scenes/facade.toml")),
         _ => None,
     }
 }

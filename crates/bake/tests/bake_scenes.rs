@@ -116,17 +116,35 @@ fn every_built_in_scene_bakes_to_a_file_an_independent_reader_accepts() {
     for (name, _) in BUILT_IN {
         let scene = LoadedScene::open(name).unwrap();
         let dir = tempfile::tempdir().unwrap();
+        // The facade's 5,000 bodies only until just after its windows are struck (a debug
+        // build takes minutes a second); its whole bake is measured in release (README).
+        let duration = if *name == "facade" { 0.05 } else { 0.3 };
         let report = bake(
             &scene,
             &Overrides {
                 fps: Some(20.0),
-                duration: Some(0.3),
+                duration: Some(duration),
                 ..Overrides::default()
             },
             dir.path(),
             |_| {},
         )
         .unwrap();
+        if *name == "facade" {
+            // Issue 15's facade: at least 12 windows, 3,000 shards and 1,000 bricks.
+            let b = &report.baked;
+            let panes = b.panes.iter().filter(|p| p.fragments > 1).count();
+            let shards = b.bodies.iter().filter(|x| x.fragment).count();
+            let bricks = b
+                .bodies
+                .iter()
+                .filter(|x| !x.fixed && x.name.starts_with("infill-"))
+                .count();
+            assert!(
+                panes >= 12 && shards >= 3000 && bricks >= 1000,
+                "{panes} {shards} {bricks}"
+            );
+        }
         let glb = std::fs::read(&report.files[0]).unwrap();
         let g = gltf::Gltf::from_slice(&glb).unwrap_or_else(|e| panic!("{name}: {e}"));
         // One node per body, and the floor where the scene has a ground to land on.
