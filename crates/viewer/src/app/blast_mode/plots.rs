@@ -294,8 +294,9 @@ mod tests {
     fn the_plotted_pulses_carry_the_impulse_each_body_received() {
         let scene = LoadedScene::open("window").unwrap();
         let sim = simulate(&scene, |_| {}).unwrap();
-        // One entry per body (no contacts in this scene, so no floor node).
-        assert_eq!(sim.pulses.len(), sim.doc.nodes.len());
+        // One entry per body, and the scene's floor as the last node (contacts are on).
+        assert_eq!(sim.doc.nodes.last().map(|n| n.name.as_str()), Some("ground"));
+        assert_eq!(sim.pulses.len() + 1, sim.doc.nodes.len());
         let mut shards = 0;
         for (node, pulses) in sim.doc.nodes.iter().zip(&sim.pulses) {
             let Some(pulses) = pulses else { continue };
