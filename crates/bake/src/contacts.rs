@@ -44,8 +44,9 @@
 //!
 //! Rapier's settings, each measured on `window`:
 //! - length unit 0.1 m (its tolerances fit shards millimetres thick);
-//! - contacts predicted 1 cm ahead, at steps of `contact_dt` (1/480 s): a shard landing at
-//!   5 m/s dips at most 8 mm into the floor (2 cm at 1/240 s);
+//! - contacts predicted 2 cm ahead, at steps of `contact_dt` (1/480 s): no shard dips more
+//!   than 2.4 mm into the floor (12 mm with 1 cm; 2 cm at steps of 1/240 s), for about a
+//!   quarter more time;
 //! - no swept CCD: rapier 0.36's sweeps recompute each piece's mass properties and took 40 %
 //!   of the run, and the half-space ground cannot be tunnelled through; rapier's soft CCD
 //!   instead (contacts predicted up to [`SOFT_CCD`] ahead along a body's motion);
@@ -55,7 +56,9 @@
 //!   is frozen (made fixed): nothing moves it again. Without this a few small shards keep
 //!   turning on the spot for ever and the animation never ends;
 //! - no speed cap (rapier's default, 400 length units a second, is 40 m/s at our unit);
-//! - no still-air drag: the paper's air resistance acts in the ballistic flight only.
+//! - the paper's air resistance as without contacts (quadratic drag on the projected area,
+//!   spin damping) on every body that has left the blast and touched nothing at the last
+//!   sample; rolling resistance instead while it touches something.
 //!
 //! The animation ends when every moving body is frozen, asleep or slower than [`REST_SPEED`]
 //! for a quarter of a second, at most at `duration`.
@@ -91,7 +94,7 @@ pub const SOFT_CCD: f64 = 0.05;
 /// Rapier's length unit, m (see [`ContactWorld::new`]).
 const LENGTH_UNIT: f64 = 0.1;
 /// How far ahead contacts are predicted, m.
-const PREDICTION: f64 = 0.01;
+const PREDICTION: f64 = 0.02;
 /// Every collider's contact skin, m: contacts start this far out, which keeps thin prisms from
 /// sinking into the ground. Resting shards float this far above it.
 pub const CONTACT_SKIN: f64 = 1e-3;
@@ -233,6 +236,12 @@ pub(crate) struct ContactWorld {
     masses: Vec<(f64, DVec3)>,
     /// The ground's height (far below everything without one), m.
     ground: f64,
+    /// Bodies whose blast loading has ended: they fly against still air.
+    free: Vec<bool>,
+    /// Spin damping in still air, 1/s (the world's `damping · angular_damping`).
+    air_spin: f64,
+    /// Bodies that touched nothing at the last sample: drag acts on these only.
+    flying: Vec<bool>,
 }
 
 impl std::fmt::Debug for ContactWorld {
@@ -406,6 +415,9 @@ impl ContactWorld {
             frozen: vec![false; n],
             masses,
             ground: ground.map_or(f64::NEG_INFINITY, |g| g.height),
+            free: vec![false; n],
+            flying: vec![true; n],
+            air_spin: world.params().damping * world.params().angular_damping,
         };
         this.hold_touching_shards();
         Ok(this)
@@ -540,6 +552,7 @@ impl ContactWorld {
                 body.apply_torque_impulse(to_rapier(angular), true);
             }
         }
+        self.air_drag(scene, world, dt)?;
         self.physics.integration_parameters.dt = dt;
         let filter = PairFilter {
             held: &self.held,
@@ -552,6 +565,51 @@ impl ContactWorld {
             self.release_separated();
         }
         Ok(dt)
+    }
+
+    /// Still-air drag on every awake body whose loading has ended and that touches nothing, as
+    /// the world applies it without contacts (blast-core's `sim` docs):
+    /// `−damping · ½ ρ C_D A(v̂) |v| v` on the area projected along the flight, solved
+    /// implicitly over the step, as an impulse.
+    fn air_drag(&mut self, scene: &str, world: &World, dt: f64) -> Result<(), BakeError> {
+        let p = world.params();
+        if p.damping <= 0.0 {
+            return Ok(());
+        }
+        let k = p.damping * 0.5 * p.air_density * p.drag_coefficient;
+        for (i, setup) in self.setups.iter().enumerate() {
+            if setup.fixed || self.frozen[i] || !self.flying[i] {
+                continue;
+            }
+            let body = &self.physics.bodies[self.handles[i]];
+            if body.is_sleeping() {
+                continue;
+            }
+            if !self.free[i] {
+                let done = world
+                    .loading_finished_at(setup.world_index)
+                    .map_err(|e| BakeError::blast(scene, "simulation", e))?;
+                if done.is_none() {
+                    continue;
+                }
+                self.free[i] = true;
+            }
+            let v = from_rapier(body.linvel());
+            let speed = v.length();
+            if speed == 0.0 {
+                continue;
+            }
+            let panels = world
+                .panels(setup.world_index)
+                .map_err(|e| BakeError::blast(scene, "simulation", e))?;
+            let rotation = pose_of(body).rotation;
+            let area = blast_core::body::projected_area(panels, rotation, v / speed);
+            let mass = self.masses[i].0;
+            let x = k * area * speed * dt / mass;
+            let impulse = -mass * v * (x / (1.0 + x));
+            self.physics.bodies[self.handles[i]].apply_impulse(to_rapier(impulse), false);
+        }
+        Ok(())
     }
 
     /// Whether any moving body touches the ground or another moving body (not a held pair) at
@@ -626,7 +684,12 @@ impl ContactWorld {
                     .any(|p| p.has_any_active_contact())
             });
             let body = &mut self.physics.bodies[h];
-            let damping = if touching { ROLLING_DAMPING } else { 0.0 };
+            self.flying[i] = !touching;
+            let damping = if touching {
+                ROLLING_DAMPING
+            } else {
+                self.air_spin
+            };
             if body.angular_damping() != damping {
                 body.set_angular_damping(damping);
             }

@@ -221,7 +221,7 @@ fn the_brick_wall_with_contacts_bakes_to_the_same_bytes() {
     assert_eq!(digest, BRICK_WALL_DIGEST);
 }
 
-const BRICK_WALL_DIGEST: u64 = 0x3790_ed5b_f126_ad3a;
+const BRICK_WALL_DIGEST: u64 = 0x2586_5db4_3ec3_c1f7;
 
 /// A box: centre, unit axes, half extents.
 type Obb = (DVec3, [DVec3; 3], DVec3);

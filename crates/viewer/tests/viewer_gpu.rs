@@ -472,7 +472,7 @@ fn changed_fraction(a: &image::RgbaImage, b: &image::RgbaImage, mask: [u32; 2]) 
 /// then gone from its frame and its shards lying on the floor) a part of the picture changes.
 /// Framed on the whole rest scene, 0.14 % of a side tile and 0.35 % of a front tile changed.
 /// With contacts (the default window) the side view sees the pane nearly edge-on and the
-/// shards flat on the floor, so little of it changes: 1.2 % measured (the front: 5.3 %), the
+/// shards flat on the floor, so little of it changes: 1.7 % measured (the front: 5.3 %), the
 /// bounds 0.8 % and 4 %.
 #[test]
 fn the_window_side_sheet_shows_the_shards_move() {

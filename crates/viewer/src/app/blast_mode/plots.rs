@@ -295,7 +295,10 @@ mod tests {
         let scene = LoadedScene::open("window").unwrap();
         let sim = simulate(&scene, |_| {}).unwrap();
         // One entry per body, and the scene's floor as the last node (contacts are on).
-        assert_eq!(sim.doc.nodes.last().map(|n| n.name.as_str()), Some("ground"));
+        assert_eq!(
+            sim.doc.nodes.last().map(|n| n.name.as_str()),
+            Some("ground")
+        );
         assert_eq!(sim.pulses.len() + 1, sim.doc.nodes.len());
         let mut shards = 0;
         for (node, pulses) in sim.doc.nodes.iter().zip(&sim.pulses) {
