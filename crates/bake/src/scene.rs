@@ -366,8 +366,8 @@ impl SimulationSpec {
 /// What the moving bodies collide with once the blast has set them moving (`[simulation]
 /// contacts`). The blast loading is the same in every mode.
 ///
-/// The default is `"full"`. `"none"` is the paper's ballistic flight, 20 times cheaper (the
-/// default window: 0.15 s against about 3 s, which includes the 2.7 s the shards take to
+/// The default is `"full"`. `"none"` is the paper's ballistic flight, about 10 times cheaper
+/// (the default window: 0.4 s against about 5 s, which includes the 2.1 s the shards take to
 /// settle). `crate::contacts` has the details.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]

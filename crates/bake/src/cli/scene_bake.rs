@@ -30,7 +30,7 @@ pub struct BakeArgs {
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub duration: Option<f64>,
     /// What the moving bodies collide with: full, ground or none (the paper's ballistic
-    /// flight, about 20 times cheaper). Overrides the scene's `[simulation] contacts`.
+    /// flight, about 10 times cheaper). Overrides the scene's `[simulation] contacts`.
     #[arg(long, value_name = "KIND", allow_hyphen_values = true)]
     pub contacts: Option<String>,
     /// Print nothing but errors.
