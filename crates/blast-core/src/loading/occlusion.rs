@@ -128,7 +128,7 @@ impl ShadowGrid {
         // About two cells per body, at most 128 along an axis, cubical where the extent allows.
         let target = (2 * boxes.len()).max(1) as f64;
         let side = crate::math::cbrt(size.x * size.y * size.z / target);
-        let count = |extent: f64| ((extent / side).ceil() as usize).clamp(1, 128);
+        let count = |extent: f64| (crate::math::ceil(extent / side) as usize).clamp(1, 128);
         let n = [count(size.x), count(size.y), count(size.z)];
         let cell = size / DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
         let cells = n[0] * n[1] * n[2];

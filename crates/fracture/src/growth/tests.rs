@@ -275,7 +275,7 @@ fn a_pattern_from_a_corner_grows_into_the_pane_whatever_the_seed() {
             &o,
             &FractureParams {
                 crack_length: 0.02,
-                origins: vec![DVec2::new(inset, 0.5 * h)],
+                origins: alloc::vec![DVec2::new(inset, 0.5 * h)],
                 grid_resolution: 512,
                 direction_deg: None,
                 ..FractureParams::DEFAULT
@@ -289,7 +289,7 @@ fn a_pattern_from_a_corner_grows_into_the_pane_whatever_the_seed() {
         for seed in 1..=8 {
             let p = FractureParams {
                 crack_length: 0.02,
-                origins: vec![corner],
+                origins: alloc::vec![corner],
                 grid_resolution: 512,
                 direction_deg: None,
                 seed,
