@@ -2,12 +2,12 @@
 //! `brick-wall` scene's bricks, bond and charge) of about 500 and 2,000 bricks, each blown
 //! down by the blast and simulated with `contacts = "full"` for the first 0.5 s (the blast,
 //! the flight and the first impacts). Each size is one `bake::simulate`, setup included (no
-//! panes here, so it is the blast loading and rapier). 8,000 bricks is left out: at the
-//! growth measured here a single run would take minutes.
+//! panes here, so it is the blast loading and rapier).
 //!
 //! Criterion times the 500-brick wall; then the bench prints a summary: the median of three
 //! interleaved runs per size, the cost per brick and simulated second, and the ratio between
-//! the sizes (4× the bricks).
+//! the sizes (4× the bricks). With `CONTACTS_BENCH_8000=1` in the environment the summary
+//! also times a wall of 8,000 bricks, once (it takes minutes).
 //!
 //! Run with `cargo bench -p bake --bench contacts`.
 
@@ -66,18 +66,29 @@ fn main() {
     });
     group.finish();
 
-    // The summary: three timed runs per size, interleaved.
+    // The summary: three timed runs per size, interleaved; the largest wall once, if asked.
+    let mut scenes = scenes;
+    let large = std::env::var_os("CONTACTS_BENCH_8000").is_some();
+    if large {
+        scenes.push(wall([100, 80]));
+    }
     let mut times = vec![Vec::new(); scenes.len()];
     let mut bodies = vec![0; scenes.len()];
-    for _ in 0..3 {
+    for round in 0..3 {
         for (k, scene) in scenes.iter().enumerate() {
+            if k == 2 && round > 0 {
+                continue;
+            }
             let t = Instant::now();
             bodies[k] = run(scene);
             times[k].push(t.elapsed().as_secs_f64());
         }
     }
     let medians: Vec<f64> = times.into_iter().map(median).collect();
-    println!("contacts summary ({SECONDS} s simulated, medians of 3, interleaved):");
+    println!(
+        "contacts summary ({SECONDS} s simulated, medians of 3, interleaved{}):",
+        if large { "; 8,000 bricks once" } else { "" }
+    );
     for (k, m) in medians.iter().enumerate() {
         println!(
             "  {:>5} bricks: {m:.2} s, {:.0} µs per brick and simulated second{}",
