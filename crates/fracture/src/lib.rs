@@ -78,6 +78,12 @@
 //!   bending stress (Timoshenko & Woinowsky-Krieger / Roark plate coefficients); below the
 //!   glass's breaking stress the pane holds, above it the Griffith relation gives the a_c that
 //!   seeds the pattern.
+//! - **Stress field** ([`stress`]): beyond the paper, the whole bending-stress field of a
+//!   rectangular pane under a charge: the Navier series of the simply supported plate for the
+//!   pressure over the pane (C_r(α) at each point), scaled by the dynamic response of its first
+//!   mode to the actual pulse (Biggs' single-degree-of-freedom model), giving σ1 ≥ σ2 and the
+//!   σ1 direction everywhere. Any other field (an engine's own finite elements) enters through
+//!   the [`StressField`](stress::StressField) trait. The crack growth does not use it yet.
 //!
 //! ## Conventions
 //!
@@ -134,6 +140,7 @@ pub mod rng;
 pub mod shard;
 #[cfg(feature = "triangulation")]
 pub mod shatter;
+pub mod stress;
 #[cfg(feature = "triangulation")]
 pub mod triangulate;
 
