@@ -83,7 +83,10 @@
 //!   pressure over the pane (C_r(α) at each point), scaled by the dynamic response of its first
 //!   mode to the actual pulse (Biggs' single-degree-of-freedom model), giving σ1 ≥ σ2 and the
 //!   σ1 direction everywhere. Any other field (an engine's own finite elements) enters through
-//!   the [`StressField`](stress::StressField) trait. The crack growth does not use it yet.
+//!   the [`StressField`](stress::StressField) trait.
+//!   [`Fracturer::grow_steered`] turns each extension towards the direction across the local
+//!   σ1 (mode I), blended by a `steering` in `[0, 1]` (0 is the paper's pattern to the bit).
+//!   The fork spacing and where cracks arrest do not follow the field yet.
 //!
 //! ## Conventions
 //!

@@ -8,7 +8,7 @@ use alloc::vec::Vec;
 
 use glam::DVec2;
 
-use super::{NewEdge, Run};
+use super::{NewEdge, Run, STEER_MIN_ANISOTROPY, STEER_MIN_TURN, Steer};
 use crate::Outline;
 use crate::geom::{rotate, unit_at};
 use crate::params::{ForkChoice, FractureParams};
@@ -161,8 +161,11 @@ impl Trees {
     }
 
     /// Step 1 of a round, at its start (growth time `start`): every propagating edge that has
-    /// grown for a round wiggles with the wiggle probability.
+    /// grown for a round wiggles with the wiggle probability and, in steered growth, turns
+    /// towards the direction across the local σ1 (a wiggle turns from the steered direction).
+    /// Either starts a new straight edge from the tip.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn wiggle(
         &mut self,
         run: &mut Run<'_>,
@@ -171,6 +174,7 @@ impl Trees {
         turns: &ForkAngles,
         start: f64,
         n_out: usize,
+        steer: Option<Steer<'_>>,
     ) {
         let Self {
             branches, alive, ..
@@ -180,16 +184,26 @@ impl Trees {
             if !br.alive || core::mem::take(&mut br.fresh) {
                 continue;
             }
-            if rng.unit() < params.wiggle_probability {
-                let turn = rng.symmetric(turns.half_wiggle);
-                let old = branches[b as usize].edge;
+            let wiggles = params.wiggle_probability > 0.0 && rng.unit() < params.wiggle_probability;
+            let turn = if wiggles {
+                rng.symmetric(turns.half_wiggle)
+            } else {
+                0.0
+            };
+            let old = branches[b as usize].edge;
+            let (dir, tree) = {
+                let e = &run.edges[old as usize];
+                (e.dir, e.tree)
+            };
+            let steered = steer.and_then(|s| {
+                let ray = &run.rays[old as usize];
+                steered_direction(s, ray.a + dir * (start - ray.birth), dir)
+            });
+            if wiggles || steered.is_some() {
                 if run.edges.len() - n_out >= params.max_edges {
                     continue;
                 }
-                let (dir, tree) = {
-                    let e = &run.edges[old as usize];
-                    (rotate(e.dir, turn), e.tree)
-                };
+                let dir = rotate(steered.unwrap_or(dir), turn);
                 let v = run.end_at(old, start, CrackEnd::Extended);
                 let tip = run.vertices[v as usize];
                 branches[b as usize].edge = run.edges.len() as u32;
@@ -317,4 +331,26 @@ impl Trees {
             }
         }
     }
+}
+
+/// The direction a tip at `tip` growing along `dir` turns to in steered growth: towards the
+/// direction across the local σ1 (mode I opening: the crack runs at right angles to the
+/// largest tension), the one of its two senses within 90° of `dir`, by the fraction
+/// `steering` of the angle between them. `None` where it does not turn: σ1 is not a tension
+/// there, the stress is nearly isotropic ([`STEER_MIN_ANISOTROPY`]), or the turn is below
+/// [`STEER_MIN_TURN`].
+fn steered_direction(steer: Steer<'_>, tip: DVec2, dir: DVec2) -> Option<DVec2> {
+    let p = steer.field.principal(tip);
+    let scale = p.sigma1.abs() + p.sigma2.abs();
+    if !(p.sigma1 > 0.0 && scale > 0.0 && (p.sigma1 - p.sigma2) >= STEER_MIN_ANISOTROPY * scale) {
+        return None;
+    }
+    let mut across = p.direction().perp();
+    if across.dot(dir) < 0.0 {
+        across = -across;
+    }
+    // The signed angle from `dir` to `across`, in [−π/2, π/2].
+    let full = crate::math::atan2(dir.perp_dot(across), dir.dot(across));
+    let turn = steer.steering * full;
+    (turn.abs() > STEER_MIN_TURN).then(|| rotate(dir, turn))
 }

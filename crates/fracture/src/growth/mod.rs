@@ -84,6 +84,7 @@ use crate::outline::Outline;
 use crate::params::{FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG};
 use crate::pattern::{Crack, CrackEnd, CrackPattern, Edge, GrowthStats, NONE, Split};
 use crate::rng::PatternRng;
+use crate::stress::StressField;
 
 mod events;
 mod forks;
@@ -91,6 +92,23 @@ mod forks;
 mod tests;
 
 use forks::{Branch, ForkAngles, Trees};
+
+/// Steered growth: the stress field the tips turn in, and how strongly
+/// ([`Fracturer::grow_steered`](crate::Fracturer::grow_steered)).
+#[derive(Clone, Copy)]
+pub(crate) struct Steer<'a> {
+    /// The pane's stress field.
+    pub(crate) field: &'a dyn StressField,
+    /// How far each extension turns towards the direction across σ1, in `(0, 1]`.
+    pub(crate) steering: f64,
+}
+
+/// A tip turns only where the stress is this anisotropic, `(σ1 − σ2) / (|σ1| + |σ2|)`: where
+/// σ1 ≈ σ2 its direction is undefined (the centre of a uniformly loaded square pane).
+pub(crate) const STEER_MIN_ANISOTROPY: f64 = 0.02;
+/// A steered tip starts a new straight edge only when its direction changes by more than this,
+/// radians (0.5°): a field that barely turns makes no edges of its own.
+pub(crate) const STEER_MIN_TURN: f64 = 0.5 * core::f64::consts::PI / 180.0;
 
 /// An edge marks the grid at least this many cells ahead of its tip at a time.
 pub(crate) const AHEAD_CELLS: f64 = 44.0;
@@ -346,6 +364,7 @@ impl GrowthScratch {
         outline: &Outline,
         params: &FractureParams,
         scale: f64,
+        steer: Option<Steer<'_>>,
     ) -> Result<CrackPattern, FractureError> {
         let origins = params.validate(outline)?;
         let (lo, hi) = outline.bounds();
@@ -421,9 +440,9 @@ impl GrowthScratch {
             run.round += 1;
             let start = round_end(run.round - 1, a_c);
             let end = round_end(run.round, a_c);
-            // 1. Wiggles, at the start of the round.
-            if params.wiggle_probability > 0.0 {
-                trees.wiggle(&mut run, &mut rng, params, &turns, start, n_out);
+            // 1. Wiggles and steering, at the start of the round.
+            if params.wiggle_probability > 0.0 || steer.is_some() {
+                trees.wiggle(&mut run, &mut rng, params, &turns, start, n_out, steer);
             }
             // 2. Growth by a_c: every edge marked up to where it gets this round, then every
             // collision up to the end of the round.

@@ -151,7 +151,7 @@ mod exactness {
                     let case = (fork_choice, seed, wiggle_probability);
                     assert_eq!(overlapping(&base), None, "{case:?}");
                     for scale in [0.05, 3.0] {
-                        let other = f.growth.grow(&o, &p, scale).unwrap();
+                        let other = f.growth.grow(&o, &p, scale, None).unwrap();
                         assert_eq!(first_difference(&base, &other), None, "{case:?} {scale}");
                         assert_eq!(base.cracks().len(), other.cracks().len());
                     }
@@ -188,7 +188,7 @@ mod exactness {
             let fragments = f.fragments(&base);
             assert!(base.cracks().len() > 100 && fragments.len() > 20);
             for scale in [0.05, 3.0] {
-                let other = f.growth.grow(&o, &p, scale).unwrap();
+                let other = f.growth.grow(&o, &p, scale, None).unwrap();
                 assert_eq!(first_difference(&base, &other), None, "scale {scale}");
                 assert_eq!(base.cracks().len(), other.cracks().len());
                 assert!(f.fragments(&other) == fragments, "scale {scale}");
@@ -301,5 +301,124 @@ fn a_pattern_from_a_corner_grows_into_the_pane_whatever_the_seed() {
                 "corner {corner}, seed {seed}: {cracks} cracks (from an edge: {edge})"
             );
         }
+    }
+}
+
+/// The stress field of a 1.2 m × 1 m, 6 mm pane under 2 kg of TNT 0.5 m in front of the point
+/// `at` (pane coordinates).
+fn blast_field(at: DVec2) -> crate::stress::BlastStress {
+    use crate::coupling::{Material, Pane};
+    use crate::stress::{BlastStressParams, blast_stress};
+    use blast_core::curves::{Burst, Charge};
+    let pane = Pane {
+        width: 1.2,
+        height: 1.0,
+        thickness: 0.006,
+        material: Material::GLASS,
+    };
+    let charge = Charge::new(glam::DVec3::new(at.x, at.y, 0.5), 2.0, Burst::FreeAir).unwrap();
+    blast_stress(&pane, &charge, &BlastStressParams::DEFAULT).unwrap()
+}
+
+/// The crack length that runs across σ1, by the mean `|sin|` of the angle between each
+/// crack and the σ1 direction at its midpoint, weighted by length × anisotropy
+/// `(σ1 − σ2) / (|σ1| + |σ2|)`.
+fn across_sigma1(pattern: &CrackPattern, field: &dyn crate::stress::StressField) -> f64 {
+    let (mut sum, mut weight) = (0.0, 0.0);
+    for c in pattern.cracks() {
+        let d = c.end - c.start;
+        let len = d.length();
+        if len == 0.0 {
+            continue;
+        }
+        let p = field.principal(0.5 * (c.start + c.end));
+        let w = len * (p.sigma1 - p.sigma2) / (p.sigma1.abs() + p.sigma2.abs()).max(1e-300);
+        sum += w * cross(d / len, p.direction()).abs();
+        weight += w;
+    }
+    sum / weight
+}
+
+#[test]
+fn steering_zero_is_plain_growth_to_the_bit() {
+    let o = Outline::rectangle(1.2, 1.0).unwrap();
+    let field = blast_field(DVec2::new(0.3, 0.7));
+    for wiggle in [0.0, 0.4] {
+        let p = FractureParams {
+            crack_length: 0.03,
+            origins: alloc::vec![DVec2::new(0.3, 0.7)],
+            wiggle_probability: wiggle,
+            wiggle_angle_deg: 30.0,
+            angle_variation_deg: 20.0,
+            seed: 7,
+            ..FractureParams::DEFAULT
+        };
+        let mut f = Fracturer::new();
+        let plain = f.grow(&o, &p).unwrap();
+        let zero = f.grow_steered(&o, &p, &field, 0.0).unwrap();
+        assert_eq!(plain.cracks(), zero.cracks());
+        let steered = f.grow_steered(&o, &p, &field, 1.0).unwrap();
+        assert_ne!(
+            plain.cracks(),
+            steered.cracks(),
+            "steering changes the pattern"
+        );
+        // Same field, seed and steering: the same pattern.
+        let again = Fracturer::new().grow_steered(&o, &p, &field, 1.0).unwrap();
+        assert_eq!(steered.cracks(), again.cracks());
+    }
+}
+
+/// With steering 1 the cracks run across σ1 (mean |sin| ≥ 0.8 of the angle to σ1, weighted
+/// by length and anisotropy), clearly more than unsteered on the same pane, and half steering
+/// lies above unsteered. The tips steer in the field sampled on its 32 × 32 grid (nearest
+/// cell); the angles are measured in the exact field. A charge on the crack origin leaves
+/// little to steer: the plate's own field already has σ1 tangential around the centre, so the
+/// unsteered radial cracks run nearly across it (measured 0.80-0.93); an origin away from the
+/// charge gives the cracks more to turn.
+#[test]
+fn steered_cracks_run_across_sigma1() {
+    let o = Outline::rectangle(1.2, 1.0).unwrap();
+    let mut gain = 0.0;
+    for (at, origin) in [
+        (DVec2::new(0.6, 0.5), DVec2::new(0.613, 0.493)),
+        (DVec2::new(1.0, 0.5), DVec2::new(0.3, 0.5)),
+    ] {
+        let field = blast_field(at);
+        for seed in 1..=3 {
+            let p = FractureParams {
+                crack_length: 0.03,
+                origins: alloc::vec![origin],
+                angle_variation_deg: 20.0,
+                seed,
+                ..FractureParams::DEFAULT
+            };
+            let mut f = Fracturer::new();
+            let grid = &field.grid;
+            let free = across_sigma1(&f.grow(&o, &p).unwrap(), &field);
+            let half = across_sigma1(&f.grow_steered(&o, &p, grid, 0.5).unwrap(), &field);
+            let full = across_sigma1(&f.grow_steered(&o, &p, grid, 1.0).unwrap(), &field);
+            let case = alloc::format!(
+                "charge at {at}, origin {origin}, seed {seed}: mean |sin| {free:.3} unsteered, \
+                 {half:.3} half, {full:.3} steered"
+            );
+            assert!(full >= 0.8, "{case}");
+            assert!(full > free + 0.05, "{case}");
+            assert!(half > free, "{case}");
+            gain += (full - free) / 6.0;
+        }
+    }
+    assert!(gain > 0.1, "mean gain {gain}");
+}
+
+#[test]
+fn steering_out_of_range_is_an_error() {
+    let o = Outline::rectangle(1.2, 1.0).unwrap();
+    let field = blast_field(DVec2::new(0.6, 0.5));
+    for s in [-0.1, 1.5, f64::NAN] {
+        let e = Fracturer::new()
+            .grow_steered(&o, &FractureParams::DEFAULT, &field, s)
+            .unwrap_err();
+        assert!(alloc::format!("{e}").contains("steering"), "{e}");
     }
 }
