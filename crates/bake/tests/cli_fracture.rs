@@ -1,5 +1,6 @@
 //! `bake fracture` end to end: the JSON schema, byte-identical reruns, and refusals (exit 2,
-//! one line, nothing written).
+//! one line, nothing written); with `--load blast`, a pane that holds or breaks, the stress
+//! field against the fracture crate's, and the pattern's Griffith crack length and origin.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -240,4 +241,510 @@ fn an_unwritable_second_file_leaves_nothing_behind() {
         0,
         "the JSON was written although the PNG failed"
     );
+}
+
+// ---- `--load blast` ----
+
+/// `bake fracture --load blast --tnt KG --standoff M` with `extra` (grid 512), as JSON.
+fn blast_json(dir: &Path, tnt: &str, standoff: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["--load", "blast", "--tnt", tnt, "--standoff", standoff];
+    args.extend_from_slice(extra);
+    json_of(dir, &args).1
+}
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
+/// The stress grid's peak σ1 (MPa) and its cell's centre.
+fn stress_peak(v: &serde_json::Value) -> (f64, (f64, f64)) {
+    let s = &v["stress"];
+    let nx = s["nx"].as_u64().unwrap() as usize;
+    let sigma1 = floats(&s["sigma1_mpa"]);
+    let (k, peak) = sigma1
+        .iter()
+        .copied()
+        .enumerate()
+        .fold(
+            (0, f64::NEG_INFINITY),
+            |b, (k, x)| if x > b.1 { (k, x) } else { b },
+        );
+    let (i, j) = ((k % nx) as f64, (k / nx) as f64);
+    let f = |key: &str| s[key].as_f64().unwrap();
+    let centre = (f("x0") + (i + 0.5) * f("dx"), f("y0") + (j + 0.5) * f("dy"));
+    (peak, centre)
+}
+
+fn fragment_count(v: &serde_json::Value) -> usize {
+    v["fragments"].as_array().unwrap().len()
+}
+
+#[test]
+fn a_small_far_charge_leaves_the_pane_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let (json, png, svg) = (
+        dir.path().join("p.json"),
+        dir.path().join("p.png"),
+        dir.path().join("p.svg"),
+    );
+    let out = bake(&[
+        "--load",
+        "blast",
+        "--tnt",
+        "0.001",
+        "--standoff",
+        "30",
+        "--json",
+        json.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stdout.is_empty(), "files written, nothing on stdout");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(v["fragments"].as_array().unwrap().len(), 0);
+    assert_eq!(v["cracks"].as_array().unwrap().len(), 0);
+    assert_eq!(v["stats"]["holds"], serde_json::Value::Bool(true));
+    assert_eq!(v["stats"]["fragments"].as_u64(), Some(0));
+    let (peak, _) = stress_peak(&v);
+    assert!(peak > 0.0 && peak < 45.0, "{peak} MPa");
+    assert_eq!(&std::fs::read(&png).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("<polygon fill=\"none\""),
+        "the outline is drawn"
+    );
+    assert!(!text.contains("<polygon fill=\"#"), "no fragment is drawn");
+    // Without files: one line that says so.
+    let out = bake(&["--load", "blast", "--tnt", "0.001", "--standoff", "30"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().count(), 1, "{text}");
+    assert!(text.contains("holds"), "{text}");
+}
+
+#[test]
+fn a_near_charge_breaks_the_pane() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = blast_json(dir.path(), "2", "2", &[]);
+    assert_eq!(v["stats"]["holds"], serde_json::Value::Bool(false));
+    let n = fragment_count(&v);
+    assert!(n > 1, "{n} fragments");
+    assert_eq!(v["stats"]["fragments"].as_u64().unwrap() as usize, n);
+    assert!(!v["cracks"].as_array().unwrap().is_empty());
+    let (peak, _) = stress_peak(&v);
+    assert!(peak >= 45.0, "{peak} MPa");
+    let total: f64 = v["fragments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["area"].as_f64().unwrap())
+        .sum();
+    assert!((total - 1.0).abs() < 1e-9, "{total}");
+}
+
+#[test]
+fn more_charge_gives_more_fragments() {
+    let dir = tempfile::tempdir().unwrap();
+    let counts: Vec<usize> = ["1", "3", "5"]
+        .iter()
+        .map(|tnt| fragment_count(&blast_json(dir.path(), tnt, "2", &[])))
+        .collect();
+    assert!(
+        counts.windows(2).all(|w| w[0] < w[1]),
+        "fragments for 1, 3, 5 kg at 2 m: {counts:?}"
+    );
+}
+
+#[test]
+fn the_stress_field_is_the_fracture_crates() {
+    use fracture::blast_core::curves::{Burst, Charge};
+    use fracture::coupling::{Material, Pane};
+    use fracture::glam::DVec3;
+    use fracture::stress::{BlastStressParams, blast_stress};
+
+    let dir = tempfile::tempdir().unwrap();
+    // (width, height, charge-at, expected nx × ny): 32 cells along the longer side, as many
+    // per metre along the shorter, at least 8.
+    for (w, h, at, cells) in [
+        ("1", "1", (0.5, 0.5), (32, 32)),
+        ("1.5", "0.75", (0.3, 0.6), (32, 16)),
+        ("0.5", "3", (0.25, 2.5), (8, 32)),
+    ] {
+        let at_text = format!("{},{}", at.0, at.1);
+        let v = blast_json(
+            dir.path(),
+            "2",
+            "1.5",
+            &[
+                "--width",
+                w,
+                "--height",
+                h,
+                "--thickness",
+                "0.008",
+                "--charge-at",
+                &at_text,
+            ],
+        );
+        let s = &v["stress"];
+        let (nx, ny) = (
+            s["nx"].as_u64().unwrap() as usize,
+            s["ny"].as_u64().unwrap() as usize,
+        );
+        assert_eq!((nx, ny), cells, "{w} x {h}");
+        let (width, height): (f64, f64) = (w.parse().unwrap(), h.parse().unwrap());
+        assert_eq!(s["x0"].as_f64(), Some(0.0));
+        assert_eq!(s["y0"].as_f64(), Some(0.0));
+        assert!((s["dx"].as_f64().unwrap() - width / nx as f64).abs() < 1e-15);
+        assert!((s["dy"].as_f64().unwrap() - height / ny as f64).abs() < 1e-15);
+        let (s1, s2, angle) = (
+            floats(&s["sigma1_mpa"]),
+            floats(&s["sigma2_mpa"]),
+            floats(&s["angle_deg"]),
+        );
+        for a in [&s1, &s2, &angle] {
+            assert_eq!(a.len(), nx * ny);
+        }
+        assert!(angle.iter().all(|&a| a > -90.0 && a <= 90.0));
+        assert!(s1.iter().zip(&s2).all(|(a, b)| a >= b));
+        let pane = Pane {
+            width,
+            height,
+            thickness: 0.008,
+            material: Material::GLASS,
+        };
+        let charge = Charge::new(DVec3::new(at.0, at.1, 1.5), 2.0, Burst::FreeAir).unwrap();
+        let params = BlastStressParams {
+            nx,
+            ny,
+            ..BlastStressParams::DEFAULT
+        };
+        let direct = blast_stress(&pane, &charge, &params).unwrap();
+        let (want, _, _) = direct.grid.max_sigma1().unwrap();
+        let (got, _) = stress_peak(&v);
+        assert!(
+            (got * 1e6 / want - 1.0).abs() < 1e-6,
+            "{w} x {h}: {got} MPa vs {want} Pa"
+        );
+        for (k, (&a, &b)) in s1.iter().zip(&direct.grid.sigma1).enumerate() {
+            assert!((a * 1e6 - b).abs() <= 1e-9 * b.abs().max(1.0), "cell {k}");
+        }
+    }
+}
+
+/// The summary line's `a_c … m`.
+fn summary_crack_length(args: &[&str]) -> String {
+    let out = bake(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rest = text.split("(a_c ").nth(1).expect("a_c in the summary");
+    rest.split(' ').next().unwrap().to_string()
+}
+
+#[test]
+fn the_pattern_is_griffiths_from_the_stress_peak_unless_told_otherwise() {
+    use fracture::coupling::{DEFAULT_CRACK_SCALE, Material};
+
+    let dir = tempfile::tempdir().unwrap();
+    let blast = ["--load", "blast", "--tnt", "2", "--standoff", "2"];
+    let v = blast_json(dir.path(), "2", "2", &[]);
+    let (peak, (cx, cy)) = stress_peak(&v);
+    let want = (DEFAULT_CRACK_SCALE * Material::GLASS.critical_crack_length(peak * 1e6))
+        .clamp(3.0 / 512.0, 0.5);
+    let mut args = blast.to_vec();
+    args.extend_from_slice(&["--grid", "512"]);
+    let a_c = summary_crack_length(&args);
+    let got: f64 = a_c.parse().unwrap();
+    assert!(
+        (got / want - 1.0).abs() < 1e-9,
+        "a_c {got} m, Griffith × scale {want} m"
+    );
+    assert!(got > 3.0 / 512.0 && got < 0.5, "unclamped here: {got}");
+    // Unsteered, the same pattern grown without the load, from that length at the peak's
+    // cell centre; steered (the default), another.
+    let origin = format!("{cx},{cy}");
+    let plain = json_of(dir.path(), &["--crack-length", &a_c, "--origin", &origin]).1;
+    let unsteered = blast_json(dir.path(), "2", "2", &["--steering", "0"]);
+    assert_eq!(plain["fragments"], unsteered["fragments"]);
+    assert_eq!(plain["cracks"], unsteered["cracks"]);
+    assert_eq!(unsteered["stress"], v["stress"]);
+    assert_ne!(plain["cracks"], v["cracks"]);
+    // An explicit --crack-length and --origin win over the blast's.
+    let mut told = blast.to_vec();
+    told.extend_from_slice(&[
+        "--crack-length",
+        "0.05",
+        "--origin",
+        "0.3,0.7",
+        "--steering",
+        "0",
+    ]);
+    let t = json_of(dir.path(), &told).1;
+    let plain = json_of(
+        dir.path(),
+        &["--crack-length", "0.05", "--origin", "0.3,0.7"],
+    )
+    .1;
+    assert_eq!(plain["fragments"], t["fragments"]);
+    assert_eq!(plain["cracks"], t["cracks"]);
+    assert_ne!(t["fragments"], v["fragments"]);
+    // `griffith` spelled out is the default with --load.
+    let mut spelled = blast.to_vec();
+    spelled.extend_from_slice(&["--crack-length", "griffith"]);
+    assert_eq!(json_of(dir.path(), &spelled).1, v);
+}
+
+#[test]
+fn a_charge_off_centre_puts_the_peak_and_the_origin_in_its_quarter() {
+    let dir = tempfile::tempdir().unwrap();
+    // (charge-at, which quarter: x above the middle, y above the middle). The last is outside
+    // the pane, off its lower-left corner.
+    for (at, quarter) in [
+        ("0,0", (false, false)),
+        ("1,1", (true, true)),
+        ("0.1,0.9", (false, true)),
+        ("-0.5,-0.5", (false, false)),
+    ] {
+        let args = ["--charge-at", at];
+        let (bytes, v) = json_of(
+            dir.path(),
+            &[
+                "--load",
+                "blast",
+                "--tnt",
+                "1",
+                "--standoff",
+                "0.3",
+                args[0],
+                args[1],
+            ],
+        );
+        assert_eq!(v["stats"]["holds"], serde_json::Value::Bool(false), "{at}");
+        let (_, (x, y)) = stress_peak(&v);
+        assert_eq!((x > 0.5, y > 0.5), quarter, "{at}: peak at ({x}, {y})");
+        // The default origin is that cell's centre: giving it changes nothing.
+        let origin = format!("{x},{y}");
+        let (again, _) = json_of(
+            dir.path(),
+            &[
+                "--load",
+                "blast",
+                "--tnt",
+                "1",
+                "--standoff",
+                "0.3",
+                args[0],
+                args[1],
+                "--origin",
+                &origin,
+            ],
+        );
+        assert!(bytes == again, "{at}: the default origin is not the peak");
+        let centre = json_of(
+            dir.path(),
+            &[
+                "--load",
+                "blast",
+                "--tnt",
+                "1",
+                "--standoff",
+                "0.3",
+                args[0],
+                args[1],
+                "--origin",
+                "0.5,0.5",
+            ],
+        );
+        assert!(bytes != centre.0, "{at}: the origin made no difference");
+    }
+}
+
+#[test]
+fn without_load_there_is_no_stress_and_no_holds() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, v) = json_of(dir.path(), &["--crack-length", "0.05"]);
+    assert!(v.get("stress").is_none());
+    let keys: Vec<&str> = v["stats"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(keys.len(), 3, "{keys:?}");
+    assert!(v["stats"].get("holds").is_none());
+    // --thickness matters only with --load.
+    let (b, _) = json_of(
+        dir.path(),
+        &["--crack-length", "0.05", "--thickness", "0.01"],
+    );
+    assert!(a == b);
+    // The documented default crack length.
+    let help = String::from_utf8(bake(&["--help"]).stdout).unwrap();
+    let line = help
+        .lines()
+        .skip_while(|l| !l.contains("--crack-length"))
+        .nth(1)
+        .unwrap();
+    assert!(line.contains("[default: 0.02]"), "{line}");
+}
+
+#[test]
+fn bad_load_input_exits_2_naming_the_argument_and_writes_nothing() {
+    const B: [&str; 2] = ["--load", "blast"];
+    let blast = |rest: &[&'static str]| -> Vec<&'static str> {
+        let mut v = B.to_vec();
+        v.extend_from_slice(rest);
+        v
+    };
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (blast(&["--tnt", "-1", "--standoff", "1"]), "--tnt"),
+        (blast(&["--tnt", "NaN", "--standoff", "1"]), "--tnt"),
+        (blast(&["--tnt", "0", "--standoff", "1"]), "--tnt"),
+        (blast(&["--tnt", "inf", "--standoff", "1"]), "--tnt"),
+        (blast(&["--tnt", "2e6", "--standoff", "1"]), "--tnt"),
+        (blast(&["--tnt", "1", "--standoff", "0"]), "--standoff"),
+        (blast(&["--tnt", "1", "--standoff", "-2"]), "--standoff"),
+        (blast(&["--tnt", "1", "--standoff", "1e5"]), "--standoff"),
+        (blast(&["--tnt", "1"]), "--standoff"),
+        (blast(&["--standoff", "1"]), "--tnt"),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--charge-at", "0.5"]),
+            "--charge-at",
+        ),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--charge-at", "x,1"]),
+            "--charge-at",
+        ),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--charge-at", "2e4,0"]),
+            "--charge-at",
+        ),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--thickness", "0"]),
+            "--thickness",
+        ),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--thickness", "0.2"]),
+            "--thickness",
+        ),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--crack-length", "-1"]),
+            "--crack-length",
+        ),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--origin", "1,0.5"]),
+            "--origin",
+        ),
+        (
+            blast(&[
+                "--tnt",
+                "1",
+                "--standoff",
+                "1",
+                "--width",
+                "10",
+                "--height",
+                "0.01",
+                "--grid",
+                "16",
+            ]),
+            "--grid",
+        ),
+        (
+            vec!["--load", "wind", "--tnt", "1", "--standoff", "1"],
+            "--load",
+        ),
+        (vec!["--tnt", "1"], "--tnt"),
+        (vec!["--standoff", "1"], "--standoff"),
+        (vec!["--charge-at", "0.5,0.5"], "--charge-at"),
+        (vec!["--steering", "0.5"], "--steering"),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--steering", "1.5"]),
+            "--steering",
+        ),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--steering", "-0.1"]),
+            "--steering",
+        ),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--steering", "NaN"]),
+            "--steering",
+        ),
+        (vec!["--thickness", "NaN"], "--thickness"),
+        (vec!["--crack-length", "griffith"], "--crack-length"),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("out.json");
+    let png = dir.path().join("out.png");
+    for (case, named) in &cases {
+        let mut args = case.clone();
+        args.extend_from_slice(&[
+            "--json",
+            json.to_str().unwrap(),
+            "--png",
+            png.to_str().unwrap(),
+        ]);
+        let out = bake(&args);
+        assert_eq!(out.status.code(), Some(2), "{case:?}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(err.lines().count(), 1, "{case:?}: {err}");
+        assert!(
+            err.contains(named),
+            "{case:?}: message does not name {named}: {err}"
+        );
+        let left = std::fs::read_dir(dir.path()).unwrap().count();
+        assert_eq!(left, 0, "{case:?} left files behind");
+    }
+}
+
+#[test]
+fn a_loaded_pane_with_an_unwritable_second_file_leaves_nothing_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("ok.json");
+    let png = dir.path().join("missing-dir").join("p.png");
+    for tnt in ["0.001", "2"] {
+        let out = bake(&[
+            "--grid",
+            "256",
+            "--load",
+            "blast",
+            "--tnt",
+            tnt,
+            "--standoff",
+            "2",
+            "--json",
+            json.to_str().unwrap(),
+            "--png",
+            png.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{tnt} kg");
+        let err = String::from_utf8(out.stderr).unwrap();
+        let problems: Vec<&str> = err
+            .lines()
+            .filter(|l| !l.starts_with("fracture: grown") && !l.starts_with("fracture: stress"))
+            .collect();
+        assert_eq!(problems.len(), 1, "{err}");
+        assert!(problems[0].contains("missing-dir"), "{err}");
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            0,
+            "the JSON was written although the PNG failed"
+        );
+    }
 }

@@ -7,6 +7,7 @@
 //! bake fracture [--width 1.0] [--height 1.0] [--grid 2048] [--crack-length 0.02]
 //!               [--branch-angle 35] [--angle-variation 0] [--wiggle-prob 0] [--wiggle-angle 0]
 //!               [--origin X,Y] [--direction DEG] [--fork fifo|random] [--seed 1]
+//!               [--load blast --tnt KG --standoff M [--charge-at X,Y] [--thickness 0.006] [--steering 1]]
 //!               [--json PATH] [--png PATH] [--svg PATH]
 //! ```
 //!
@@ -15,7 +16,36 @@
 //! fork (see [`fracture::FractureParams::branch_angle_deg`]). Without `--direction` the initial
 //! micro-crack's direction is drawn from the seed.
 //!
-//! The JSON schema and the drawings are those of [`crate::pattern`]. Timings go to stderr only.
+//! # A blast load
+//!
+//! `--load blast` loads the pane with a free-air burst of `--tnt` kilograms of TNT at
+//! `--standoff` metres from the pane's face, in front of the point `--charge-at X,Y` of the
+//! pane's frame (default its centre; the point may lie outside the pane, a charge off to the
+//! side). The pane is a `--thickness` (default 6 mm) sheet of annealed glass
+//! ([`fracture::coupling::Material::GLASS`]), simply supported on its four edges, and its
+//! bending-stress field is [`fracture::stress::blast_stress`] on a grid of 32 cells along the
+//! longer side and, along the shorter side, the same number per metre (at least 8).
+//!
+//! - The pane **holds** when the peak σ1 of that grid stays below the glass's breaking stress
+//!   (45 MPa): nothing is grown, the exit status is 0 and the files show the whole pane (the
+//!   JSON with no fragments and no cracks, the drawings the bare outline).
+//! - Otherwise it **breaks**: the pattern's crack length is the Griffith length at the peak σ1
+//!   times the coupling's crack scale ([`fracture::coupling::DEFAULT_CRACK_SCALE`]), clamped to
+//!   [3 grid cells, half the pane's shorter side] as
+//!   [`fracture::coupling::Pane::respond_to_charge`] has it, unless `--crack-length` is given;
+//!   the cracks start at the centre of the cell of the peak σ1 unless `--origin` is given.
+//!
+//! `--crack-length` defaults to `griffith` with `--load` (the length above) and to 0.02
+//! without; `griffith` is refused without `--load`. `--thickness` matters only with `--load`
+//! (it is checked either way). The cracks steer in the field sampled on 128 cells along the
+//! longer side ([`fracture::Fracturer::grow_steered`]) by `--steering` (in [0, 1], default 1;
+//! 0 is the unsteered pattern). `--tnt`, `--standoff`, `--charge-at` and `--steering` without
+//! `--load blast` are refused, and so is `--load blast` without `--tnt` or `--standoff`.
+//!
+//! The JSON schema and the drawings are those of [`crate::pattern`]; with `--load` the JSON's
+//! `stats` gains `holds` and the document a `stress` object, the field's grid in MPa (see
+//! [`crate::pattern::LoadReport`]). Without `--load` the files are those of a build without
+//! these options, byte for byte. Timings go to stderr only.
 //!
 //! Every argument is checked before anything is computed or written; a bad one exits with
 //! status 2 and one line naming it. Files are written to a temporary name in the same directory
@@ -24,12 +54,34 @@
 
 use std::path::{Path, PathBuf};
 
+use clap::builder::ArgPredicate;
+use fracture::blast_core::curves::{Burst, Charge};
+use fracture::coupling::{CouplingParams, Material, Pane};
+use fracture::stress::{BlastStressParams, StressGrid, blast_stress};
+
+/// Cells along the pane's longer side of the stress grid the crack tips steer in (nearest
+/// cell): 128 on a 1 m pane is under 8 mm a cell.
+const STEER_CELLS: usize = 128;
 use fracture::{ForkChoice, FractureParams, Outline};
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 
 use crate::error::BakeError;
 use crate::mesh_io::write_all_atomic;
-use crate::pattern::Grown;
+use crate::pattern::{Grown, LoadReport, PatternDrawing};
+
+/// The `--crack-length` value that asks for the Griffith length of the blast (its default with
+/// `--load`).
+const GRIFFITH: &str = "griffith";
+/// Stress cells along the pane's longer side with `--load`.
+const STRESS_CELLS_LONG: usize = 32;
+/// The fewest stress cells along the shorter side.
+const STRESS_CELLS_SHORT_MIN: usize = 8;
+/// The largest `--tnt`, kg.
+const MAX_TNT_KG: f64 = 1e6;
+/// The largest `--standoff` and `|X|`, `|Y|` of `--charge-at`, m.
+const MAX_CHARGE_DISTANCE_M: f64 = 1e4;
+/// The largest `--thickness`, m.
+const MAX_THICKNESS_M: f64 = 0.1;
 
 /// Arguments of `bake fracture`. Values are taken as text and checked here, so that every
 /// refusal names the argument and the accepted range.
@@ -45,9 +97,12 @@ pub struct FractureArgs {
     #[arg(long, default_value = "2048", allow_hyphen_values = true)]
     pub grid: String,
     /// Critical crack length a_c in metres (> 0, at least one grid cell): smaller, more fragments.
+    /// With --load the default is "griffith": the Griffith length at the peak stress times the
+    /// crack scale, clamped to [3 grid cells, half the shorter side].
     #[arg(
         long = "crack-length",
         default_value = "0.02",
+        default_value_if("load", ArgPredicate::IsPresent, GRIFFITH),
         allow_hyphen_values = true
     )]
     pub crack_length: String,
@@ -71,7 +126,8 @@ pub struct FractureArgs {
     /// Maximum wiggle in degrees, in [0, 180]: a wiggle turns by up to half of it.
     #[arg(long = "wiggle-angle", default_value = "0", allow_hyphen_values = true)]
     pub wiggle_angle: String,
-    /// Crack origin "X,Y" in metres, strictly inside the pane (default: its centre).
+    /// Crack origin "X,Y" in metres, strictly inside the pane (default: its centre, or with
+    /// --load the peak of the stress).
     #[arg(long, allow_hyphen_values = true)]
     pub origin: Option<String>,
     /// Initial crack direction in degrees from +x, in [-360, 360] (default: drawn from the seed).
@@ -83,6 +139,29 @@ pub struct FractureArgs {
     /// Seed of the PCG32 generator (an unsigned 64-bit integer).
     #[arg(long, default_value = "1", allow_hyphen_values = true)]
     pub seed: String,
+    /// Pane thickness in metres, in (0, 0.1]; used only with --load.
+    #[arg(long, default_value = "0.006", allow_hyphen_values = true)]
+    pub thickness: String,
+    /// Load the pane: "blast" (a free-air TNT charge: needs --tnt and --standoff). The pane
+    /// breaks when its peak bending stress reaches the glass's breaking stress, or holds.
+    #[arg(long, allow_hyphen_values = true)]
+    pub load: Option<String>,
+    /// TNT mass in kg, in (0, 1000000]; only with --load blast.
+    #[arg(long, allow_hyphen_values = true)]
+    pub tnt: Option<String>,
+    /// Distance of the charge from the pane's face in metres, in (0, 10000]; only with --load blast.
+    #[arg(long, allow_hyphen_values = true)]
+    pub standoff: Option<String>,
+    /// The point "X,Y" of the pane the charge faces, metres from its lower-left corner, each in
+    /// [-10000, 10000] (outside the pane is allowed; default: the pane's centre); only with
+    /// --load blast.
+    #[arg(long = "charge-at", allow_hyphen_values = true)]
+    pub charge_at: Option<String>,
+    /// How far each crack extension turns towards the direction across the local σ1 of the
+    /// pane's stress field, in [0, 1]: 0 is the paper's unsteered pattern (default 1); only
+    /// with --load blast.
+    #[arg(long, allow_hyphen_values = true)]
+    pub steering: Option<String>,
     /// Write the pattern as JSON here.
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -99,7 +178,26 @@ pub struct FractureArgs {
 struct Checked {
     width: f64,
     height: f64,
+    /// With a load, `crack_length` is the placeholder 0 when it is Griffith's and the origin
+    /// the pane's centre when it is the stress peak's; [`Blast`] says which.
     params: FractureParams,
+    load: Option<Blast>,
+}
+
+/// A checked `--load blast`.
+#[derive(Debug, Clone, Copy)]
+struct Blast {
+    pane: Pane,
+    /// In the pane's frame: x, y the point faced, z the standoff.
+    charge: Charge,
+    /// `--crack-length` was given as a length (not Griffith's).
+    crack_length_given: bool,
+    /// `--origin` was given.
+    origin_given: bool,
+    /// The stress grid's cells along x and y.
+    cells: (usize, usize),
+    /// `--steering`.
+    steering: f64,
 }
 
 fn number(
@@ -118,7 +216,120 @@ fn number(
     Ok(v)
 }
 
+/// "X,Y": two finite numbers, or the error of `arg` with `expected`.
+fn point(arg: &str, text: &str, expected: &str) -> Result<DVec2, BakeError> {
+    let parts: Vec<&str> = text.split(',').collect();
+    if parts.len() != 2 {
+        return Err(BakeError::argument(arg, text, expected));
+    }
+    let x = number(arg, parts[0], |_| true, expected)
+        .map_err(|_| BakeError::argument(arg, text, expected))?;
+    let y = number(arg, parts[1], |_| true, expected)
+        .map_err(|_| BakeError::argument(arg, text, expected))?;
+    Ok(DVec2::new(x, y))
+}
+
+/// Stress cells along the width and the height: [`STRESS_CELLS_LONG`] along the longer side,
+/// the same number per metre along the shorter (at least [`STRESS_CELLS_SHORT_MIN`]).
+fn stress_cells(width: f64, height: f64) -> (usize, usize) {
+    let long = STRESS_CELLS_LONG as f64;
+    let short = |s: f64, l: f64| {
+        ((long * s / l).round() as usize).clamp(STRESS_CELLS_SHORT_MIN, STRESS_CELLS_LONG)
+    };
+    if width >= height {
+        (STRESS_CELLS_LONG, short(height, width))
+    } else {
+        (short(width, height), STRESS_CELLS_LONG)
+    }
+}
+
 impl FractureArgs {
+    /// `--load` and its options, checked; `None` without `--load`.
+    fn check_load(&self, width: f64, height: f64) -> Result<Option<Blast>, BakeError> {
+        const ONLY: &str = "a value only together with --load blast";
+        let thickness = number(
+            "--thickness",
+            &self.thickness,
+            |v| v > 0.0 && v <= MAX_THICKNESS_M,
+            "a thickness in (0, 0.1] m",
+        )?;
+        let Some(load) = &self.load else {
+            for (arg, v) in [
+                ("--tnt", &self.tnt),
+                ("--standoff", &self.standoff),
+                ("--charge-at", &self.charge_at),
+                ("--steering", &self.steering),
+            ] {
+                if let Some(v) = v {
+                    return Err(BakeError::argument(arg, v, ONLY));
+                }
+            }
+            return Ok(None);
+        };
+        if load.trim() != "blast" {
+            return Err(BakeError::argument(
+                "--load",
+                load,
+                "blast (the only load so far)",
+            ));
+        }
+        let required = |arg: &str, v: &Option<String>, expected: &str| match v {
+            Some(v) => Ok(v.clone()),
+            None => Err(BakeError::argument(
+                arg,
+                "(missing)",
+                &format!("{expected}, required by --load blast"),
+            )),
+        };
+        const TNT: &str = "a TNT mass in (0, 1000000] kg";
+        const STANDOFF: &str = "a standoff in (0, 10000] m from the pane's face";
+        let tnt_text = required("--tnt", &self.tnt, TNT)?;
+        let tnt = number("--tnt", &tnt_text, |v| v > 0.0 && v <= MAX_TNT_KG, TNT)?;
+        let standoff_text = required("--standoff", &self.standoff, STANDOFF)?;
+        let standoff = number(
+            "--standoff",
+            &standoff_text,
+            |v| v > 0.0 && v <= MAX_CHARGE_DISTANCE_M,
+            STANDOFF,
+        )?;
+        let at = match &self.charge_at {
+            None => DVec2::new(0.5 * width, 0.5 * height),
+            Some(t) => {
+                let expected = "X,Y in metres in the pane's frame, each in [-10000, 10000] \
+                                (outside the pane is allowed)";
+                let p = point("--charge-at", t, expected)?;
+                if p.abs().max_element() > MAX_CHARGE_DISTANCE_M {
+                    return Err(BakeError::argument("--charge-at", t, expected));
+                }
+                p
+            }
+        };
+        let steering = match &self.steering {
+            None => 1.0,
+            Some(t) => number(
+                "--steering",
+                t,
+                |v| (0.0..=1.0).contains(&v),
+                "a number in [0, 1]",
+            )?,
+        };
+        let charge = Charge::new(DVec3::new(at.x, at.y, standoff), tnt, Burst::FreeAir)
+            .map_err(|e| BakeError::argument("--tnt", &tnt_text, &e.to_string()))?;
+        Ok(Some(Blast {
+            pane: Pane {
+                width,
+                height,
+                thickness,
+                material: Material::GLASS,
+            },
+            charge,
+            crack_length_given: self.crack_length.trim() != GRIFFITH,
+            origin_given: self.origin.is_some(),
+            cells: stress_cells(width, height),
+            steering,
+        }))
+    }
+
     fn check(&self) -> Result<Checked, BakeError> {
         const LEN: &str = "a finite length > 0 in metres";
         let width = number("--width", &self.width, |v| v > 0.0, LEN)?;
@@ -130,15 +341,35 @@ impl FractureArgs {
             .ok()
             .filter(|g| (16..=65536).contains(g))
             .ok_or_else(|| BakeError::argument("--grid", &self.grid, "an integer in 16..=65536"))?;
-        let crack_length = number("--crack-length", &self.crack_length, |v| v > 0.0, LEN)?;
+        let load = self.check_load(width, height)?;
         let cell = width.max(height) / f64::from(grid);
-        if crack_length < cell {
-            return Err(BakeError::argument(
-                "--crack-length",
-                &self.crack_length,
-                &format!("at least one grid cell ({cell} m); raise --grid or the length"),
-            ));
-        }
+        let crack_length = if load.is_some_and(|b| !b.crack_length_given) {
+            // Griffith's, clamped to [3 cells, half the shorter side] once the stress is known.
+            if 3.0 * cell > 0.5 * width.min(height) {
+                return Err(BakeError::argument(
+                    "--grid",
+                    &self.grid,
+                    "at least 6 × the pane's aspect ratio (longer / shorter side) with --load \
+                     and no --crack-length",
+                ));
+            }
+            0.0
+        } else {
+            let expected = if load.is_some() {
+                "a finite length > 0 in metres, or griffith"
+            } else {
+                LEN
+            };
+            let crack_length = number("--crack-length", &self.crack_length, |v| v > 0.0, expected)?;
+            if crack_length < cell {
+                return Err(BakeError::argument(
+                    "--crack-length",
+                    &self.crack_length,
+                    &format!("at least one grid cell ({cell} m); raise --grid or the length"),
+                ));
+            }
+            crack_length
+        };
         let branch = number(
             "--branch-angle",
             &self.branch_angle,
@@ -173,15 +404,8 @@ impl FractureArgs {
         let origin = match &self.origin {
             None => DVec2::new(0.5 * width, 0.5 * height),
             Some(t) => {
-                let expected = "X,Y in metres strictly inside the pane";
-                let parts: Vec<&str> = t.split(',').collect();
-                if parts.len() != 2 {
-                    return Err(BakeError::argument("--origin", t, expected));
-                }
-                let x = number("--origin", parts[0], |_| true, expected)
-                    .map_err(|_| BakeError::argument("--origin", t, expected))?;
-                let y = number("--origin", parts[1], |_| true, expected)
-                    .map_err(|_| BakeError::argument("--origin", t, expected))?;
+                let DVec2 { x, y } =
+                    point("--origin", t, "X,Y in metres strictly inside the pane")?;
                 if !(x > 0.0 && x < width && y > 0.0 && y < height) {
                     return Err(BakeError::argument(
                         "--origin",
@@ -231,6 +455,7 @@ impl FractureArgs {
                 seed,
                 ..FractureParams::DEFAULT
             },
+            load,
         })
     }
 
@@ -241,7 +466,7 @@ impl FractureArgs {
     /// [`BakeError`] for a bad argument or a file that cannot be written (nothing is written
     /// then).
     pub fn run(&self, out: &mut dyn std::io::Write) -> Result<(), BakeError> {
-        let c = self.check()?;
+        let mut c = self.check()?;
         let outline = Outline::rectangle(c.width, c.height).map_err(|e| {
             BakeError::argument(
                 "--width/--height",
@@ -249,7 +474,124 @@ impl FractureArgs {
                 &e.to_string(),
             )
         })?;
-        let grown = Grown::new(&outline, &c.params).map_err(BakeError::Pattern)?;
+        let Some(blast) = c.load else {
+            return self.grow_and_write(&c, &outline, None, None, out);
+        };
+        let t0 = std::time::Instant::now();
+        let params = BlastStressParams {
+            nx: blast.cells.0,
+            ny: blast.cells.1,
+            ..BlastStressParams::DEFAULT
+        };
+        let refused = |e: &dyn std::fmt::Display| {
+            BakeError::argument(
+                "--load",
+                "blast",
+                &format!("a blast the stress model can evaluate on this pane ({e})"),
+            )
+        };
+        let stress = blast_stress(&blast.pane, &blast.charge, &params).map_err(|e| refused(&e))?;
+        eprintln!(
+            "fracture: stress field in {:.2} ms",
+            t0.elapsed().as_secs_f64() * 1e3
+        );
+        let grid = &stress.grid;
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let peak = grid
+            .max_sigma1()
+            .filter(|_| finite(&grid.sigma1) && finite(&grid.sigma2) && finite(&grid.angle_deg));
+        let Some((sigma, i, j)) = peak else {
+            return Err(refused(&"a non-finite stress"));
+        };
+        let material = blast.pane.material;
+        let holds = sigma < material.breaking_stress;
+        let mpa = |s: f64| s * 1e-6;
+        let blurb = format!(
+            "{} kg TNT at {} m facing ({}, {}), peak sigma1 {:.3} MPa at ({}, {}) m, breaking stress {} MPa",
+            blast.charge.tnt_mass,
+            blast.charge.position.z,
+            blast.charge.position.x,
+            blast.charge.position.y,
+            mpa(sigma),
+            grid.centre(i, j).x,
+            grid.centre(i, j).y,
+            mpa(material.breaking_stress)
+        );
+        let report = LoadReport {
+            holds,
+            stress: grid,
+        };
+        if holds {
+            let drawing = PatternDrawing::whole(&outline);
+            let files = self.files(&drawing, Some(&report))?;
+            if files.is_empty() {
+                writeln!(
+                    out,
+                    "fracture: the {} m x {} m x {} m pane holds: {blurb}",
+                    c.width, c.height, blast.pane.thickness
+                )?;
+                return Ok(());
+            }
+            return write_files(&files);
+        }
+        if !blast.crack_length_given {
+            let cell = c.width.max(c.height) / f64::from(c.params.grid_resolution);
+            let scale = CouplingParams::DEFAULT.crack_scale;
+            c.params.crack_length = (scale * material.critical_crack_length(sigma))
+                .clamp(3.0 * cell, 0.5 * c.width.min(c.height));
+        }
+        if !blast.origin_given {
+            c.params.origins = vec![grid.centre(i, j)];
+        }
+        // The tips steer in the field sampled on STEER_CELLS cells along the longer side.
+        let long = c.width.max(c.height);
+        let cells = |side: f64| ((STEER_CELLS as f64 * side / long).ceil() as usize).max(1);
+        let fine = stress
+            .field
+            .grid(cells(c.width), cells(c.height))
+            .map_err(|e| refused(&e))?;
+        let steer = (blast.steering > 0.0).then_some((&fine, blast.steering));
+        self.grow_and_write(&c, &outline, Some((&report, &blurb)), steer, out)
+    }
+
+    /// The files asked for, with their bytes.
+    fn files<'a>(
+        &'a self,
+        drawing: &PatternDrawing<'_>,
+        load: Option<&LoadReport<'_>>,
+    ) -> Result<Vec<(&'a Path, Vec<u8>)>, BakeError> {
+        let mut files: Vec<(&Path, Vec<u8>)> = Vec::new();
+        if let Some(p) = &self.json {
+            let json = match load {
+                None => drawing.json(),
+                Some(load) => drawing.json_with_load(load),
+            };
+            files.push((p, json.into_bytes()));
+        }
+        if let Some(p) = &self.png {
+            files.push((p, drawing.png()?));
+        }
+        if let Some(p) = &self.svg {
+            files.push((p, drawing.svg().into_bytes()));
+        }
+        Ok(files)
+    }
+
+    /// Grows the pattern of `c` and writes the files, or the summary line when none is asked
+    /// for; `load` is the blast's report and the summary's words about it.
+    fn grow_and_write(
+        &self,
+        c: &Checked,
+        outline: &Outline,
+        load: Option<(&LoadReport<'_>, &str)>,
+        steer: Option<(&StressGrid, f64)>,
+        out: &mut dyn std::io::Write,
+    ) -> Result<(), BakeError> {
+        let grown = match steer {
+            None => Grown::new(outline, &c.params),
+            Some((field, steering)) => Grown::new_steered(outline, &c.params, field, steering),
+        }
+        .map_err(BakeError::Pattern)?;
         let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
         let [grow, extract, triangulate] = grown.timings;
         eprintln!(
@@ -261,18 +603,9 @@ impl FractureArgs {
         let (pattern, fragments) = (&grown.pattern, &grown.fragments);
         let stats = pattern.stats();
         let drawing = grown.drawing();
-        let mut files: Vec<(&Path, Vec<u8>)> = Vec::new();
-        if let Some(p) = &self.json {
-            files.push((p, drawing.json().into_bytes()));
-        }
-        if let Some(p) = &self.png {
-            files.push((p, drawing.png()?));
-        }
-        if let Some(p) = &self.svg {
-            files.push((p, drawing.svg().into_bytes()));
-        }
+        let files = self.files(&drawing, load.map(|(r, _)| r))?;
         if files.is_empty() {
-            writeln!(
+            write!(
                 out,
                 "fracture: {} fragments, {} crack edges, {} rounds on a {} m x {} m pane (a_c {} m, branch angle {} deg, grid {}, seed {})",
                 fragments.len(),
@@ -285,9 +618,18 @@ impl FractureArgs {
                 c.params.grid_resolution,
                 c.params.seed
             )?;
+            if let Some((_, blurb)) = load {
+                write!(out, "; the pane breaks: {blurb}")?;
+            }
+            writeln!(out)?;
             return Ok(());
         }
-        let staged: Vec<(&Path, &[u8])> = files.iter().map(|(p, b)| (*p, b.as_slice())).collect();
-        write_all_atomic(&staged)
+        write_files(&files)
     }
+}
+
+/// Writes `files` atomically: all of them or none.
+fn write_files(files: &[(&Path, Vec<u8>)]) -> Result<(), BakeError> {
+    let staged: Vec<(&Path, &[u8])> = files.iter().map(|(p, b)| (*p, b.as_slice())).collect();
+    write_all_atomic(&staged)
 }

@@ -17,11 +17,28 @@
 //!
 //! Polygons are counter-clockwise in metres; triangles index their own fragment's polygon.
 //! Numbers are printed with Rust's shortest round-trip formatting.
+//!
+//! A pattern of a loaded pane ([`PatternDrawing::json_with_load`], `bake fracture --load`)
+//! adds `holds` to `stats` and the pane's stress field:
+//!
+//! ```text
+//!  "stats": {"fragments": n, "edges": n, "rounds": n, "holds": false},
+//!  "stress": {"nx": nx, "ny": ny, "x0": x, "y0": y, "dx": dx, "dy": dy,
+//!             "sigma1_mpa": [...], "sigma2_mpa": [...], "angle_deg": [...]}}
+//! ```
+//!
+//! The stress arrays are row-major, `ny` rows of `nx` values; the value at index `j·nx + i` is
+//! that at the centre of cell `(i, j)`, which covers `[x0 + i·dx, x0 + (i+1)·dx] ×
+//! [y0 + j·dy, y0 + (j+1)·dy]` (metres). `sigma1_mpa ≥ sigma2_mpa` are the principal bending
+//! stresses in MPa (tension positive, on the face away from the charge) and `angle_deg` the
+//! direction of σ1 in degrees counter-clockwise from +x, in `(−90, 90]`. A pane that holds has
+//! no fragments and no cracks.
 
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 
 use fracture::shatter::ShatterError;
+use fracture::stress::{StressField, StressGrid};
 use fracture::triangulate::Triangulator;
 use fracture::{Crack, CrackPattern, FractureParams, Fracturer, Fragment, Outline};
 use glam::DVec2;
@@ -50,9 +67,34 @@ impl Grown {
     /// outline, [`ShatterError::Triangulation`] naming the fragment that cannot be
     /// triangulated.
     pub fn new(outline: &Outline, params: &FractureParams) -> Result<Self, ShatterError> {
+        Self::grow_with(outline, params, None)
+    }
+
+    /// As [`Grown::new`], the cracks steered in `field` by `steering`
+    /// ([`Fracturer::grow_steered`]).
+    ///
+    /// # Errors
+    /// As [`Grown::new`], and [`ShatterError::Fracture`] for a steering outside `[0, 1]`.
+    pub fn new_steered(
+        outline: &Outline,
+        params: &FractureParams,
+        field: &dyn StressField,
+        steering: f64,
+    ) -> Result<Self, ShatterError> {
+        Self::grow_with(outline, params, Some((field, steering)))
+    }
+
+    fn grow_with(
+        outline: &Outline,
+        params: &FractureParams,
+        steer: Option<(&dyn StressField, f64)>,
+    ) -> Result<Self, ShatterError> {
         let t0 = Instant::now();
         let mut engine = Fracturer::new();
-        let pattern = engine.grow(outline, params)?;
+        let pattern = match steer {
+            None => engine.grow(outline, params)?,
+            Some((field, steering)) => engine.grow_steered(outline, params, field, steering)?,
+        };
         let t1 = Instant::now();
         let fragments = engine.fragments(&pattern);
         let t2 = Instant::now();
@@ -146,6 +188,19 @@ impl<'a> PatternDrawing<'a> {
         })
     }
 
+    /// The drawing of a pane that holds: `outline` alone, with no fragments and no cracks.
+    pub fn whole(outline: &'a Outline) -> Self {
+        let (lo, hi) = outline.bounds();
+        Self {
+            outline: outline.points(),
+            fragments: &[],
+            triangles: &[],
+            cracks: &[],
+            size: hi - lo,
+            rounds: 0,
+        }
+    }
+
     /// The PNG bytes: 1024 pixels along the longer side, plus a margin.
     ///
     /// # Errors
@@ -164,6 +219,16 @@ impl<'a> PatternDrawing<'a> {
 
     /// The JSON text (see the module docs for its schema).
     pub fn json(&self) -> String {
+        self.json_text(None)
+    }
+
+    /// The JSON text of a loaded pane: [`PatternDrawing::json`] with `stats.holds` and the
+    /// `stress` object (see the module docs).
+    pub fn json_with_load(&self, load: &LoadReport<'_>) -> String {
+        self.json_text(Some(load))
+    }
+
+    fn json_text(&self, load: Option<&LoadReport<'_>>) -> String {
         let mut s = String::with_capacity(64 * 1024);
         let pt = |s: &mut String, p: DVec2| {
             let _ = write!(s, "[{},{}]", p.x, p.y);
@@ -209,13 +274,47 @@ impl<'a> PatternDrawing<'a> {
         }
         let _ = write!(
             s,
-            "],\n\"stats\": {{\"fragments\": {}, \"edges\": {}, \"rounds\": {}}}}}\n",
+            "],\n\"stats\": {{\"fragments\": {}, \"edges\": {}, \"rounds\": {}",
             self.fragments.len(),
             self.cracks.len(),
             self.rounds
         );
+        match load {
+            None => s.push_str("}}\n"),
+            Some(load) => {
+                let g = load.stress;
+                let _ = write!(
+                    s,
+                    ", \"holds\": {}}},\n\"stress\": {{\"nx\": {}, \"ny\": {}, \"x0\": {}, \"y0\": {}, \"dx\": {}, \"dy\": {},",
+                    load.holds, g.nx, g.ny, g.x0, g.y0, g.dx, g.dy
+                );
+                let list = |s: &mut String, name: &str, values: &[f64], unit: f64, last: bool| {
+                    let _ = write!(s, "\n\"{name}\": [");
+                    for (i, v) in values.iter().enumerate() {
+                        if i > 0 {
+                            s.push(',');
+                        }
+                        let _ = write!(s, "{}", v / unit);
+                    }
+                    s.push_str(if last { "]" } else { "]," });
+                };
+                list(&mut s, "sigma1_mpa", &g.sigma1, 1e6, false);
+                list(&mut s, "sigma2_mpa", &g.sigma2, 1e6, false);
+                list(&mut s, "angle_deg", &g.angle_deg, 1.0, true);
+                s.push_str("}}\n");
+            }
+        }
         s
     }
+}
+
+/// What a load adds to a pattern's JSON ([`PatternDrawing::json_with_load`]).
+#[derive(Clone, Copy, Debug)]
+pub struct LoadReport<'a> {
+    /// Whether the pane held (then the drawing has no fragments and no cracks).
+    pub holds: bool,
+    /// The pane's stress field, Pa (written in MPa).
+    pub stress: &'a StressGrid,
 }
 
 #[cfg(test)]
@@ -242,6 +341,55 @@ mod tests {
         assert_eq!(d.png().unwrap(), g.drawing().png().unwrap());
         let v: serde_json::Value = serde_json::from_str(&d.json()).unwrap();
         assert_eq!(v["fragments"].as_array().unwrap().len(), g.fragments.len());
+    }
+
+    #[test]
+    fn the_load_adds_holds_and_the_stress_and_changes_nothing_else() {
+        let g = grown();
+        let stress = StressGrid {
+            nx: 2,
+            ny: 1,
+            x0: 0.0,
+            y0: 0.0,
+            dx: 0.5,
+            dy: 0.5,
+            sigma1: vec![50e6, 1.5e6],
+            sigma2: vec![-2e6, 0.0],
+            angle_deg: vec![90.0, -45.5],
+        };
+        let plain = g.drawing().json();
+        let loaded = g.drawing().json_with_load(&LoadReport {
+            holds: false,
+            stress: &stress,
+        });
+        let head = plain.strip_suffix("}}\n").unwrap();
+        assert!(loaded.starts_with(head), "the pattern's part differs");
+        let v: serde_json::Value = serde_json::from_str(&loaded).unwrap();
+        let p: serde_json::Value = serde_json::from_str(&plain).unwrap();
+        assert_eq!(v["fragments"], p["fragments"]);
+        assert_eq!(v["stats"]["holds"], serde_json::Value::Bool(false));
+        assert_eq!(v["stress"]["nx"], 2);
+        let floats = |k: &str| -> Vec<f64> {
+            let a = v["stress"][k].as_array().unwrap();
+            a.iter().map(|x| x.as_f64().unwrap()).collect()
+        };
+        assert_eq!(floats("sigma1_mpa"), [50.0, 1.5]);
+        assert_eq!(floats("sigma2_mpa"), [-2.0, 0.0]);
+        assert_eq!(floats("angle_deg"), [90.0, -45.5]);
+        // A pane that holds: the outline alone.
+        let outline = Outline::rectangle(1.0, 0.5).unwrap();
+        let whole = PatternDrawing::whole(&outline);
+        let w: serde_json::Value = serde_json::from_str(&whole.json_with_load(&LoadReport {
+            holds: true,
+            stress: &stress,
+        }))
+        .unwrap();
+        assert_eq!(w["fragments"], serde_json::json!([]));
+        assert_eq!(w["cracks"], serde_json::json!([]));
+        assert_eq!(w["stats"]["holds"], serde_json::Value::Bool(true));
+        assert_eq!(w["outline"], p["outline"]);
+        assert!(!whole.svg().contains("<polygon fill=\"#"));
+        assert_eq!(&whole.png().unwrap()[..4], b"\x89PNG");
     }
 
     #[test]
