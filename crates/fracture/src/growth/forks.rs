@@ -349,8 +349,15 @@ fn steered_direction(steer: Steer<'_>, tip: DVec2, dir: DVec2) -> Option<DVec2> 
     if across.dot(dir) < 0.0 {
         across = -across;
     }
+    if steer.steering == 1.0 {
+        // All the way: no angles needed (cos of the turn against cos of the least turn).
+        return (dir.dot(across) < COS_MIN_TURN).then_some(across);
+    }
     // The signed angle from `dir` to `across`, in [−π/2, π/2].
     let full = crate::math::atan2(dir.perp_dot(across), dir.dot(across));
     let turn = steer.steering * full;
     (turn.abs() > STEER_MIN_TURN).then(|| rotate(dir, turn))
 }
+
+/// cos [`STEER_MIN_TURN`] (0.5°).
+const COS_MIN_TURN: f64 = 0.999_961_923_064_171_4;
