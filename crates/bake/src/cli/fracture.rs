@@ -56,7 +56,7 @@ use std::path::{Path, PathBuf};
 
 use clap::builder::ArgPredicate;
 use fracture::blast_core::curves::{Burst, Charge};
-use fracture::coupling::{CouplingParams, Material, Pane};
+use fracture::coupling::{CouplingParams, Material, Pane, pattern_crack_range};
 use fracture::stress::{BlastStressParams, StressGrid, blast_stress};
 
 /// Cells along the pane's longer side of the stress grid the crack tips steer in (nearest
@@ -345,7 +345,7 @@ impl FractureArgs {
         let cell = width.max(height) / f64::from(grid);
         let crack_length = if load.is_some_and(|b| !b.crack_length_given) {
             // Griffith's, clamped to [3 cells, half the shorter side] once the stress is known.
-            if 3.0 * cell > 0.5 * width.min(height) {
+            if pattern_crack_range(width, height, grid).is_none() {
                 return Err(BakeError::argument(
                     "--grid",
                     &self.grid,
@@ -535,10 +535,13 @@ impl FractureArgs {
             return write_files(&files);
         }
         if !blast.crack_length_given {
-            let cell = c.width.max(c.height) / f64::from(c.params.grid_resolution);
+            // Checked in `check`: the grid is fine enough for the range.
+            let (shortest, longest) =
+                pattern_crack_range(c.width, c.height, c.params.grid_resolution)
+                    .unwrap_or((0.0, f64::INFINITY));
             let scale = CouplingParams::DEFAULT.crack_scale;
-            c.params.crack_length = (scale * material.critical_crack_length(sigma))
-                .clamp(3.0 * cell, 0.5 * c.width.min(c.height));
+            c.params.crack_length =
+                (scale * material.critical_crack_length(sigma)).clamp(shortest, longest);
         }
         if !blast.origin_given {
             c.params.origins = vec![grid.centre(i, j)];

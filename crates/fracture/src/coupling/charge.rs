@@ -112,6 +112,16 @@ pub struct ChargeResponse {
     pub seed: Option<PatternSeed>,
 }
 
+/// The range a pattern's crack length is clamped to on a `width × height` pane grown on
+/// `grid_resolution` cells along its longer side: [3 grid cells, half the shorter side].
+/// `None` when the grid is too coarse for the pane (3 cells longer than half its shorter
+/// side: fewer than 6 × its aspect ratio).
+pub fn pattern_crack_range(width: f64, height: f64, grid_resolution: u32) -> Option<(f64, f64)> {
+    let cell = width.max(height) / f64::from(grid_resolution);
+    let (shortest, longest) = (3.0 * cell, 0.5 * width.min(height));
+    (shortest <= longest).then_some((shortest, longest))
+}
+
 /// The size and start of the crack pattern of a broken pane.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PatternSeed {
@@ -229,14 +239,13 @@ impl Pane {
             });
         }
         let cell = width.max(height) / f64::from(g);
-        let (shortest, longest) = (3.0 * cell, 0.5 * width.min(height));
-        if shortest > longest {
+        let Some((shortest, longest)) = pattern_crack_range(width, height, g) else {
             return Err(CouplingError::OutOfRange {
                 name: "grid_resolution",
                 value: f64::from(g),
                 expected: "at least 6 × the pane's aspect ratio (longer / shorter side)",
             });
-        }
+        };
         let load = pane_load(charge, pose, width, height, self.thickness)?;
         let response = self.respond(load.peak_pressure)?;
         let seed = match response {

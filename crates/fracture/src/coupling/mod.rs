@@ -92,7 +92,7 @@ mod charge;
 
 pub use charge::{
     ChargeResponse, CouplingError, CouplingParams, DEFAULT_CRACK_SCALE, PaneLoad, PatternSeed,
-    pane_load,
+    pane_load, pattern_crack_range,
 };
 
 /// Material constants in SI units.
