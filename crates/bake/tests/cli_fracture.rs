@@ -476,11 +476,16 @@ fn the_pattern_is_griffiths_from_the_stress_peak_unless_told_otherwise() {
         "a_c {got} m, Griffith × scale {want} m"
     );
     assert!(got > 3.0 / 512.0 && got < 0.5, "unclamped here: {got}");
-    // Unsteered, the same pattern grown without the load, from that length at the peak's
-    // cell centre; steered (the default), another.
+    // Unsteered, with the uniform crack length and no arrest, the same pattern grown without
+    // the load, from that length at the peak's cell centre; steered (the default), another.
     let origin = format!("{cx},{cy}");
     let plain = json_of(dir.path(), &["--crack-length", &a_c, "--origin", &origin]).1;
-    let unsteered = blast_json(dir.path(), "2", "2", &["--steering", "0"]);
+    let unsteered = blast_json(
+        dir.path(),
+        "2",
+        "2",
+        &["--steering", "0", "--spacing", "uniform", "--arrest", "off"],
+    );
     assert_eq!(plain["fragments"], unsteered["fragments"]);
     assert_eq!(plain["cracks"], unsteered["cracks"]);
     assert_eq!(unsteered["stress"], v["stress"]);
@@ -494,6 +499,10 @@ fn the_pattern_is_griffiths_from_the_stress_peak_unless_told_otherwise() {
         "0.3,0.7",
         "--steering",
         "0",
+        "--spacing",
+        "uniform",
+        "--arrest",
+        "off",
     ]);
     let t = json_of(dir.path(), &told).1;
     let plain = json_of(
@@ -686,6 +695,16 @@ fn bad_load_input_exits_2_naming_the_argument_and_writes_nothing() {
             blast(&["--tnt", "1", "--standoff", "1", "--steering", "NaN"]),
             "--steering",
         ),
+        (vec!["--spacing", "local"], "--spacing"),
+        (vec!["--arrest", "on"], "--arrest"),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--spacing", "even"]),
+            "--spacing",
+        ),
+        (
+            blast(&["--tnt", "1", "--standoff", "1", "--arrest", "yes"]),
+            "--arrest",
+        ),
         (vec!["--thickness", "NaN"], "--thickness"),
         (vec!["--crack-length", "griffith"], "--crack-length"),
     ];
@@ -746,5 +765,96 @@ fn a_loaded_pane_with_an_unwritable_second_file_leaves_nothing_behind() {
             0,
             "the JSON was written although the PNG failed"
         );
+    }
+}
+
+/// Spearman's rank correlation of two equally long lists.
+fn spearman(a: &[f64], b: &[f64]) -> f64 {
+    let rank = |v: &[f64]| {
+        let mut order: Vec<usize> = (0..v.len()).collect();
+        order.sort_by(|&x, &y| v[x].total_cmp(&v[y]));
+        let mut r = vec![0.0; v.len()];
+        for (k, &i) in order.iter().enumerate() {
+            r[i] = k as f64;
+        }
+        r
+    };
+    let (ra, rb) = (rank(a), rank(b));
+    let n = a.len() as f64;
+    let (ma, mb) = (ra.iter().sum::<f64>() / n, rb.iter().sum::<f64>() / n);
+    let cov: f64 = ra.iter().zip(&rb).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = ra.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = rb.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
+}
+
+/// Each fragment's area and the σ1 (MPa) of the JSON's own stress grid at its centroid.
+fn areas_and_stress(v: &serde_json::Value) -> (Vec<f64>, Vec<f64>) {
+    let s = &v["stress"];
+    let f = |key: &str| s[key].as_f64().unwrap();
+    let (nx, ny) = (f("nx") as usize, f("ny") as usize);
+    let sigma1 = floats(&s["sigma1_mpa"]);
+    v["fragments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|fr| {
+            let poly: Vec<(f64, f64)> = fr["polygon"].as_array().unwrap().iter().map(xy).collect();
+            let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
+            for (k, &(x0, y0)) in poly.iter().enumerate() {
+                let (x1, y1) = poly[(k + 1) % poly.len()];
+                let w = x0 * y1 - x1 * y0;
+                a += w;
+                cx += (x0 + x1) * w;
+                cy += (y0 + y1) * w;
+            }
+            let (cx, cy) = (cx / (3.0 * a), cy / (3.0 * a));
+            let i = (((cx - f("x0")) / f("dx")) as usize).min(nx - 1);
+            let j = (((cy - f("y0")) / f("dy")) as usize).min(ny - 1);
+            (0.5 * a, sigma1[j * nx + i])
+        })
+        .unzip()
+}
+
+/// The target: fragments are smaller where σ1 is higher (rank correlation of area
+/// and σ1 ≤ −0.2) with the defaults (steering 1, local crack length, arrest); the paper's
+/// pattern (`--steering 0 --spacing uniform --arrest off`) does not do that (its central
+/// wedges are the widest). `stats.arrested` is there, 0 without arrest.
+#[test]
+fn fragments_are_smaller_where_the_stress_is_higher() {
+    let dir = tempfile::tempdir().unwrap();
+    let common = [
+        "--width",
+        "1.2",
+        "--height",
+        "1",
+        "--crack-length",
+        "0.012",
+        "--charge-at",
+        "0.4,0.6",
+        "--angle-variation",
+        "20",
+        "--wiggle-prob",
+        "0.3",
+        "--wiggle-angle",
+        "20",
+    ];
+    for (tnt, standoff) in [("1", "0.5"), ("100", "15")] {
+        let v = blast_json(dir.path(), tnt, standoff, &common);
+        let (areas, stress) = areas_and_stress(&v);
+        assert!(areas.len() > 20, "{} fragments", areas.len());
+        let steered = spearman(&areas, &stress);
+        assert!(steered <= -0.2, "{tnt} kg at {standoff} m: {steered}");
+        assert!(v["stats"]["arrested"].as_u64().is_some());
+        let mut paper = common.to_vec();
+        paper.extend_from_slice(&["--steering", "0", "--spacing", "uniform", "--arrest", "off"]);
+        let u = blast_json(dir.path(), tnt, standoff, &paper);
+        let (areas, stress) = areas_and_stress(&u);
+        let unsteered = spearman(&areas, &stress);
+        assert!(
+            unsteered > steered + 0.3,
+            "{tnt} kg at {standoff} m: {unsteered} unsteered, {steered} steered"
+        );
+        assert_eq!(u["stats"]["arrested"], 0);
     }
 }

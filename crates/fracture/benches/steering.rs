@@ -16,7 +16,7 @@ use blast_core::curves::{Burst, Charge};
 use criterion::Criterion;
 use fracture::coupling::{Material, Pane};
 use fracture::stress::{BlastStressParams, StressGrid, blast_stress};
-use fracture::{FractureParams, Fracturer, Outline};
+use fracture::{FractureParams, Fracturer, Outline, SteerParams};
 use glam::{DVec2, DVec3};
 
 fn params() -> FractureParams {
@@ -63,7 +63,7 @@ fn main() {
         b.iter(|| {
             black_box(
                 engine
-                    .grow_steered(&outline, &p, &grid, 1.0)
+                    .grow_steered(&outline, &p, &grid, &SteerParams::steering(1.0))
                     .unwrap()
                     .cracks()
                     .len(),
@@ -80,7 +80,9 @@ fn main() {
         plain.push(t.elapsed());
         n_plain = engine.fragments(&pattern).len();
         let t = Instant::now();
-        let pattern = engine.grow_steered(&outline, &p, &grid, 1.0).unwrap();
+        let pattern = engine
+            .grow_steered(&outline, &p, &grid, &SteerParams::steering(1.0))
+            .unwrap();
         steered.push(t.elapsed());
         n_steered = engine.fragments(&pattern).len();
     }
@@ -89,7 +91,9 @@ fn main() {
         ("unsteered", engine.grow(&outline, &p).unwrap()),
         (
             "steered",
-            engine.grow_steered(&outline, &p, &grid, 1.0).unwrap(),
+            engine
+                .grow_steered(&outline, &p, &grid, &SteerParams::steering(1.0))
+                .unwrap(),
         ),
     ] {
         let stats = pattern.stats();

@@ -85,8 +85,10 @@
 //!   σ1 direction everywhere. Any other field (an engine's own finite elements) enters through
 //!   the [`StressField`](stress::StressField) trait.
 //!   [`Fracturer::grow_steered`] turns each extension towards the direction across the local
-//!   σ1 (mode I), blended by a `steering` in `[0, 1]` (0 is the paper's pattern to the bit).
-//!   The fork spacing and where cracks arrest do not follow the field yet.
+//!   σ1 (mode I), blended by a `steering` in `[0, 1]` (0 is the paper's pattern to the bit),
+//!   and, as [`SteerParams`] says, makes the crack length local, a_c · (σ_ref / σ1)², so
+//!   fragments are smaller where the stress is higher, and arrests a tip where its running
+//!   crack's stress intensity falls below the arrest toughness.
 //!
 //! ## Conventions
 //!
@@ -155,7 +157,9 @@ pub use arrangement::Fragment;
 pub use engine::Fracturer;
 pub use grid::GridMemory;
 pub use outline::{Outline, OutlineError};
-pub use params::{ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG, ParamError};
+pub use params::{
+    ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG, ParamError, SteerParams,
+};
 pub use pattern::{Crack, CrackEnd, CrackPattern, GrowthStats};
 #[cfg(feature = "triangulation")]
 pub use shatter::{PaneShard, ShatterError, ShatterParams, Shattered, shatter};

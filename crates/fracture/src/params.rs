@@ -197,6 +197,100 @@ impl Default for FractureParams {
     }
 }
 
+/// How steered growth follows a stress field ([`Fracturer::grow_steered`]): the turn of the
+/// tips, the local fork spacing and crack arrest.
+///
+/// [`Fracturer::grow_steered`]: crate::Fracturer::grow_steered
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteerParams {
+    /// How far each extension turns towards the direction across the local σ1, in `[0, 1]`:
+    /// 0 keeps the pattern's own directions, 1 runs across σ1. Default 1.
+    pub steering: f64,
+    /// The σ1 at which [`FractureParams::crack_length`] is the crack length, Pa (typically
+    /// the peak σ1 of the field, from which the Griffith crack length came). With it, the
+    /// crack length is local, a_c(x) = a_c · (σ_ref / σ1(x))² within [a_c / 16, 16 a_c]
+    /// (Griffith, and the fractographic branching law σ√r = const): each tip grows a_c(x) a
+    /// round, so the distance between forks, and the fragments' size, follow the stress:
+    /// small where it is high, large where it is low. `None` keeps the uniform a_c. Finite
+    /// and > 0. Default `None`.
+    pub reference_stress: Option<f64>,
+    /// The arrest toughness over the flaw's geometry factor, K_a / Y, Pa·√m: at the start of
+    /// every round a tip stops ([`CrackEnd::Arrested`](crate::CrackEnd::Arrested)) where the
+    /// stress intensity of its running crack is below K_a, Y σ1 √(π ℓ) < K_a, with ℓ the
+    /// length the tip has run from its tree's origin (linear elastic fracture mechanics: a
+    /// crack runs while K ≥ K_a). So the arrest stress K_a / (Y √(π ℓ)) falls as the crack
+    /// grows: a long crack runs on through stress a short one stops in, and only where σ1
+    /// nearly vanishes (by the supports) or is a compression does a long one stop. It dangles
+    /// there, as a real arrested crack does. For a material of the
+    /// [`coupling`](crate::coupling) module, `fracture_toughness / geometry_factor`.
+    /// 0 never arrests. Finite and ≥ 0. Default 0.
+    pub arrest_toughness: f64,
+}
+
+impl SteerParams {
+    /// Steering 1, uniform fork spacing, no arrest.
+    pub const DEFAULT: Self = Self {
+        steering: 1.0,
+        reference_stress: None,
+        arrest_toughness: 0.0,
+    };
+
+    /// Steering only (uniform spacing, no arrest): [`Self::DEFAULT`] with `steering`.
+    pub const fn steering(steering: f64) -> Self {
+        Self {
+            steering,
+            reference_stress: None,
+            arrest_toughness: 0.0,
+        }
+    }
+
+    /// Checks every field against its documented range.
+    ///
+    /// # Errors
+    ///
+    /// [`ParamError::OutOfRange`] naming the first offending field.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let range = |name: &'static str, value: f64, ok: bool, expected: &'static str| {
+            if ok {
+                Ok(())
+            } else {
+                Err(ParamError::OutOfRange {
+                    name,
+                    value,
+                    expected,
+                })
+            }
+        };
+        range(
+            "steering",
+            self.steering,
+            (0.0..=1.0).contains(&self.steering),
+            "[0, 1]",
+        )?;
+        if let Some(s) = self.reference_stress {
+            range(
+                "reference_stress",
+                s,
+                s.is_finite() && s > 0.0,
+                "a finite stress > 0 Pa",
+            )?;
+        }
+        let k = self.arrest_toughness;
+        range(
+            "arrest_toughness",
+            k,
+            k.is_finite() && k >= 0.0,
+            "a finite stress intensity >= 0 Pa m^0.5",
+        )
+    }
+}
+
+impl Default for SteerParams {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
 /// A parameter outside its documented range.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ParamError {

@@ -27,6 +27,9 @@ pub enum CrackEnd {
     HitCrack(u32),
     /// It reached side `.0` of the outline (from vertex `.0` to `.0 + 1`).
     HitOutline(u32),
+    /// Steered growth stopped it where its stress intensity fell below the arrest toughness
+    /// ([`SteerParams::arrest_toughness`](crate::SteerParams::arrest_toughness)); it dangles.
+    Arrested,
     /// Growth stopped at a safety cap while it was still propagating (or the edge was found
     /// outside the outline's bounding box, a safety net against a missed collision).
     Capped,
@@ -63,6 +66,8 @@ pub struct GrowthStats {
     pub forks: usize,
     /// Edges that ended on another edge (each closes a face).
     pub collisions: usize,
+    /// Tips that steered growth stopped below the arrest toughness ([`CrackEnd::Arrested`]).
+    pub arrested: usize,
     /// Whether a safety cap stopped growth early (or a tip was found outside the outline,
     /// which means a collision was missed, and stopped there: see [`CrackEnd::Capped`]).
     pub capped: bool,

@@ -27,9 +27,10 @@ use glam::{DVec2, DVec3};
 use crate::arrangement::Fragment;
 use crate::engine::Fracturer;
 use crate::outline::Outline;
-use crate::params::{FractureError, FractureParams};
+use crate::params::{FractureError, FractureParams, SteerParams};
 use crate::pattern::CrackPattern;
 use crate::shard::{Shard, ShardMesh, UvRect, extrude, prism_mesh};
+use crate::stress::StressField;
 use crate::triangulate::TriangulationError;
 
 /// The slab a pattern is cut from: thickness, density and texture mapping. Plain data:
@@ -221,6 +222,35 @@ impl Fracturer {
     ) -> Result<Shattered, ShatterError> {
         slab.validate()?;
         let pattern = self.grow(outline, params)?;
+        self.shards_of(outline, pattern, slab)
+    }
+
+    /// [`shatter`] with the pattern of [`grow_steered`](Self::grow_steered): cracks steered
+    /// in `field`, with its local fork spacing and arrest as `steer` says.
+    ///
+    /// # Errors
+    ///
+    /// As [`shatter`] and [`grow_steered`](Self::grow_steered).
+    pub fn shatter_steered(
+        &mut self,
+        outline: &Outline,
+        params: &FractureParams,
+        slab: &ShatterParams,
+        field: &dyn StressField,
+        steer: &SteerParams,
+    ) -> Result<Shattered, ShatterError> {
+        slab.validate()?;
+        let pattern = self.grow_steered(outline, params, field, steer)?;
+        self.shards_of(outline, pattern, slab)
+    }
+
+    /// The shards of `pattern`'s fragments, cut from `slab`.
+    fn shards_of(
+        &mut self,
+        outline: &Outline,
+        pattern: CrackPattern,
+        slab: &ShatterParams,
+    ) -> Result<Shattered, ShatterError> {
         let fragments = self.fragments(&pattern);
         let uv = slab.uv.unwrap_or_else(|| {
             let (lo, hi) = outline.bounds();

@@ -7,7 +7,8 @@
 //! bake fracture [--width 1.0] [--height 1.0] [--grid 2048] [--crack-length 0.02]
 //!               [--branch-angle 35] [--angle-variation 0] [--wiggle-prob 0] [--wiggle-angle 0]
 //!               [--origin X,Y] [--direction DEG] [--fork fifo|random] [--seed 1]
-//!               [--load blast --tnt KG --standoff M [--charge-at X,Y] [--thickness 0.006] [--steering 1]]
+//!               [--load blast --tnt KG --standoff M [--charge-at X,Y] [--thickness 0.006]
+//!                [--steering 1] [--spacing local|uniform] [--arrest on|off]]
 //!               [--json PATH] [--png PATH] [--svg PATH]
 //! ```
 //!
@@ -38,9 +39,21 @@
 //! `--crack-length` defaults to `griffith` with `--load` (the length above) and to 0.02
 //! without; `griffith` is refused without `--load`. `--thickness` matters only with `--load`
 //! (it is checked either way). The cracks steer in the field sampled on 128 cells along the
-//! longer side ([`fracture::Fracturer::grow_steered`]) by `--steering` (in [0, 1], default 1;
-//! 0 is the unsteered pattern). `--tnt`, `--standoff`, `--charge-at` and `--steering` without
-//! `--load blast` are refused, and so is `--load blast` without `--tnt` or `--standoff`.
+//! longer side ([`fracture::Fracturer::grow_steered`]):
+//!
+//! - `--steering` (in [0, 1], default 1; 0 keeps the pattern's own directions) turns each
+//!   extension towards the direction across the local σ1;
+//! - `--spacing local` (the default) makes the crack length local, a_c·(σ1_peak/σ1)² (at most
+//!   16·a_c): each tip grows that far a round, so forks are closer and fragments
+//!   smaller where the stress is higher; `uniform` grows every tip a_c a round as the paper
+//!   does;
+//! - `--arrest on` (the default) stops a tip where its running crack's stress intensity
+//!   Y σ1 √(π ℓ), ℓ the length it ran from the origin, falls below the glass's toughness; the
+//!   JSON's `stats.arrested` counts them.
+//!
+//! `--steering 0 --spacing uniform --arrest off` is the unsteered pattern. `--tnt`,
+//! `--standoff`, `--charge-at`, `--steering`, `--spacing` and `--arrest` without `--load
+//! blast` are refused, and so is `--load blast` without `--tnt` or `--standoff`.
 //!
 //! The JSON schema and the drawings are those of [`crate::pattern`]; with `--load` the JSON's
 //! `stats` gains `holds` and the document a `stress` object, the field's grid in MPa (see
@@ -62,7 +75,7 @@ use fracture::stress::{BlastStressParams, StressGrid, blast_stress};
 /// Cells along the pane's longer side of the stress grid the crack tips steer in (nearest
 /// cell): 128 on a 1 m pane is under 8 mm a cell.
 const STEER_CELLS: usize = 128;
-use fracture::{ForkChoice, FractureParams, Outline};
+use fracture::{ForkChoice, FractureParams, Outline, SteerParams};
 use glam::{DVec2, DVec3};
 
 use crate::error::BakeError;
@@ -162,6 +175,15 @@ pub struct FractureArgs {
     /// with --load blast.
     #[arg(long, allow_hyphen_values = true)]
     pub steering: Option<String>,
+    /// The crack length: `local` (a_c·(σ1_peak/σ1)² where σ1 is lower than its peak, so forks
+    /// and small fragments gather where the stress is high; default) or `uniform` (a_c
+    /// everywhere, the paper's); only with --load blast.
+    #[arg(long, allow_hyphen_values = true)]
+    pub spacing: Option<String>,
+    /// Crack arrest: `on` (a tip stops where its running crack's stress intensity falls below
+    /// the glass's toughness; default) or `off`; only with --load blast.
+    #[arg(long, allow_hyphen_values = true)]
+    pub arrest: Option<String>,
     /// Write the pattern as JSON here.
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -198,6 +220,10 @@ struct Blast {
     cells: (usize, usize),
     /// `--steering`.
     steering: f64,
+    /// `--spacing local`.
+    local_spacing: bool,
+    /// `--arrest on`.
+    arrest: bool,
 }
 
 fn number(
@@ -259,6 +285,8 @@ impl FractureArgs {
                 ("--standoff", &self.standoff),
                 ("--charge-at", &self.charge_at),
                 ("--steering", &self.steering),
+                ("--spacing", &self.spacing),
+                ("--arrest", &self.arrest),
             ] {
                 if let Some(v) = v {
                     return Err(BakeError::argument(arg, v, ONLY));
@@ -313,6 +341,14 @@ impl FractureArgs {
                 "a number in [0, 1]",
             )?,
         };
+        let word = |arg: &str, v: &Option<String>, yes: &str, no: &str| match v.as_deref() {
+            None => Ok(true),
+            Some(t) if t.trim() == yes => Ok(true),
+            Some(t) if t.trim() == no => Ok(false),
+            Some(t) => Err(BakeError::argument(arg, t, &format!("{yes} or {no}"))),
+        };
+        let local_spacing = word("--spacing", &self.spacing, "local", "uniform")?;
+        let arrest = word("--arrest", &self.arrest, "on", "off")?;
         let charge = Charge::new(DVec3::new(at.x, at.y, standoff), tnt, Burst::FreeAir)
             .map_err(|e| BakeError::argument("--tnt", &tnt_text, &e.to_string()))?;
         Ok(Some(Blast {
@@ -327,6 +363,8 @@ impl FractureArgs {
             origin_given: self.origin.is_some(),
             cells: stress_cells(width, height),
             steering,
+            local_spacing,
+            arrest,
         }))
     }
 
@@ -553,8 +591,22 @@ impl FractureArgs {
             .field
             .grid(cells(c.width), cells(c.height))
             .map_err(|e| refused(&e))?;
-        let steer = (blast.steering > 0.0).then_some((&fine, blast.steering));
-        self.grow_and_write(&c, &outline, Some((&report, &blurb)), steer, out)
+        let steer = SteerParams {
+            steering: blast.steering,
+            reference_stress: blast.local_spacing.then_some(sigma),
+            arrest_toughness: if blast.arrest {
+                material.fracture_toughness / material.geometry_factor
+            } else {
+                0.0
+            },
+        };
+        self.grow_and_write(
+            &c,
+            &outline,
+            Some((&report, &blurb)),
+            Some((&fine, &steer)),
+            out,
+        )
     }
 
     /// The files asked for, with their bytes.
@@ -587,12 +639,12 @@ impl FractureArgs {
         c: &Checked,
         outline: &Outline,
         load: Option<(&LoadReport<'_>, &str)>,
-        steer: Option<(&StressGrid, f64)>,
+        steer: Option<(&StressGrid, &SteerParams)>,
         out: &mut dyn std::io::Write,
     ) -> Result<(), BakeError> {
         let grown = match steer {
             None => Grown::new(outline, &c.params),
-            Some((field, steering)) => Grown::new_steered(outline, &c.params, field, steering),
+            Some((field, steer)) => Grown::new_steered(outline, &c.params, field, steer),
         }
         .map_err(BakeError::Pattern)?;
         let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;

@@ -19,10 +19,11 @@
 //! Numbers are printed with Rust's shortest round-trip formatting.
 //!
 //! A pattern of a loaded pane ([`PatternDrawing::json_with_load`], `bake fracture --load`)
-//! adds `holds` to `stats` and the pane's stress field:
+//! adds `holds` and `arrested` (tips stopped by crack arrest) to `stats` and the pane's stress
+//! field:
 //!
 //! ```text
-//!  "stats": {"fragments": n, "edges": n, "rounds": n, "holds": false},
+//!  "stats": {"fragments": n, "edges": n, "rounds": n, "holds": false, "arrested": n},
 //!  "stress": {"nx": nx, "ny": ny, "x0": x, "y0": y, "dx": dx, "dy": dy,
 //!             "sigma1_mpa": [...], "sigma2_mpa": [...], "angle_deg": [...]}}
 //! ```
@@ -40,7 +41,7 @@ use std::time::{Duration, Instant};
 use fracture::shatter::ShatterError;
 use fracture::stress::{StressField, StressGrid};
 use fracture::triangulate::Triangulator;
-use fracture::{Crack, CrackPattern, FractureParams, Fracturer, Fragment, Outline};
+use fracture::{Crack, CrackPattern, FractureParams, Fracturer, Fragment, Outline, SteerParams};
 use glam::DVec2;
 
 use crate::error::BakeError;
@@ -70,30 +71,30 @@ impl Grown {
         Self::grow_with(outline, params, None)
     }
 
-    /// As [`Grown::new`], the cracks steered in `field` by `steering`
+    /// As [`Grown::new`], the cracks steered in `field` as `steer` says
     /// ([`Fracturer::grow_steered`]).
     ///
     /// # Errors
-    /// As [`Grown::new`], and [`ShatterError::Fracture`] for a steering outside `[0, 1]`.
+    /// As [`Grown::new`], and [`ShatterError::Fracture`] for a field of `steer` out of range.
     pub fn new_steered(
         outline: &Outline,
         params: &FractureParams,
         field: &dyn StressField,
-        steering: f64,
+        steer: &SteerParams,
     ) -> Result<Self, ShatterError> {
-        Self::grow_with(outline, params, Some((field, steering)))
+        Self::grow_with(outline, params, Some((field, steer)))
     }
 
     fn grow_with(
         outline: &Outline,
         params: &FractureParams,
-        steer: Option<(&dyn StressField, f64)>,
+        steer: Option<(&dyn StressField, &SteerParams)>,
     ) -> Result<Self, ShatterError> {
         let t0 = Instant::now();
         let mut engine = Fracturer::new();
         let pattern = match steer {
             None => engine.grow(outline, params)?,
-            Some((field, steering)) => engine.grow_steered(outline, params, field, steering)?,
+            Some((field, steer)) => engine.grow_steered(outline, params, field, steer)?,
         };
         let t1 = Instant::now();
         let fragments = engine.fragments(&pattern);
@@ -125,6 +126,7 @@ impl Grown {
             cracks: self.pattern.cracks(),
             size: bounds_size(&self.pattern),
             rounds: self.pattern.stats().rounds,
+            arrested: self.pattern.stats().arrested,
         }
     }
 }
@@ -147,6 +149,8 @@ pub struct PatternDrawing<'a> {
     /// Width and height of the drawn area (the outline's bounding box), m.
     size: DVec2,
     rounds: u32,
+    /// Tips arrested in steered growth.
+    arrested: usize,
 }
 
 impl<'a> PatternDrawing<'a> {
@@ -185,6 +189,7 @@ impl<'a> PatternDrawing<'a> {
             cracks: pattern.cracks(),
             size: bounds_size(pattern),
             rounds: pattern.stats().rounds,
+            arrested: pattern.stats().arrested,
         })
     }
 
@@ -198,6 +203,7 @@ impl<'a> PatternDrawing<'a> {
             cracks: &[],
             size: hi - lo,
             rounds: 0,
+            arrested: 0,
         }
     }
 
@@ -285,8 +291,8 @@ impl<'a> PatternDrawing<'a> {
                 let g = load.stress;
                 let _ = write!(
                     s,
-                    ", \"holds\": {}}},\n\"stress\": {{\"nx\": {}, \"ny\": {}, \"x0\": {}, \"y0\": {}, \"dx\": {}, \"dy\": {},",
-                    load.holds, g.nx, g.ny, g.x0, g.y0, g.dx, g.dy
+                    ", \"holds\": {}, \"arrested\": {}}},\n\"stress\": {{\"nx\": {}, \"ny\": {}, \"x0\": {}, \"y0\": {}, \"dx\": {}, \"dy\": {},",
+                    load.holds, self.arrested, g.nx, g.ny, g.x0, g.y0, g.dx, g.dy
                 );
                 let list = |s: &mut String, name: &str, values: &[f64], unit: f64, last: bool| {
                     let _ = write!(s, "\n\"{name}\": [");

@@ -24,10 +24,10 @@ impl Run<'_> {
             if ray.end_len.is_finite() {
                 continue;
             }
-            let need = until - ray.birth;
+            let need = (until - ray.birth) * ray.speed;
             let mut next = round + 1;
             if ray.marked < need {
-                let (from, mut to) = (ray.marked, need + self.ahead);
+                let (from, mut to) = (ray.marked, need + self.ahead * ray.speed);
                 // With the FIFO fork choice every round's fork takes at least one entry from
                 // the queue, so a branch forks by the end of the round that takes the entries
                 // queued before it: nothing beyond is ever needed. (Only work rests on this
@@ -36,7 +36,7 @@ impl Run<'_> {
                 if br.seq != u64::MAX {
                     let before = br.seq.saturating_sub(self.popped[br.tree as usize]);
                     let last = round.max(1).saturating_add(before.min(1 << 31) as u32);
-                    to = to.min(round_end(last, self.a_c) - ray.birth);
+                    to = to.min((round_end(last, self.a_c) - ray.birth) * ray.speed);
                 }
                 let (p0, p1) = (ray.a + ray.dir * from, ray.a + ray.dir * to);
                 self.rays[id as usize].marked = to;
@@ -53,7 +53,7 @@ impl Run<'_> {
                 }
                 // The first round whose end lies beyond the marked part (to within rounding,
                 // erring early: it is checked again then).
-                let k = ((to + ray.birth) / self.a_c - 0.5 - 1e-9) as u32;
+                let k = ((to / ray.speed + ray.birth) / self.a_c - 0.5 - 1e-9) as u32;
                 next = next.max(k.saturating_add(1));
             }
             self.schedule(next.min(round.saturating_add(ring as u32 - 1)), id);
@@ -69,7 +69,7 @@ impl Run<'_> {
     fn escape(&mut self, id: u32, start: f64, branches: &mut [Branch]) -> bool {
         let ray = self.rays[id as usize];
         let start = start.max(ray.birth);
-        let tip = ray.a + ray.dir * (start - ray.birth);
+        let tip = ray.a + ray.dir * ((start - ray.birth) * ray.speed);
         let (lo, hi) = self.inside;
         if tip.cmpge(lo).all() && tip.cmple(hi).all() {
             return false;
@@ -134,9 +134,9 @@ impl Run<'_> {
         if s_w > to + tol || s_o > ro.marked.min(ro.end_len) + tol {
             return;
         }
-        let (t_w, t_o) = (rw.birth + s_w, ro.birth + s_o);
+        let (t_w, t_o) = (rw.birth + s_w / rw.speed, ro.birth + s_o / ro.speed);
         // The later arrival runs into the earlier one. Tips meeting at the same time (which
-        // the round structure makes common: births at round ends, one speed) are a tie
+        // the round structure makes common: births at round ends, equal speeds) are a tie
         // whatever the rounding of the two times, and the younger edge is the one that stops.
         let ev = if t_w - t_o > self.tie || ((t_w - t_o).abs() <= self.tie && w > o) {
             Event {
@@ -258,7 +258,7 @@ impl Run<'_> {
     /// its end vertex.
     pub(super) fn end_at(&mut self, id: u32, t: f64, how: CrackEnd) -> u32 {
         let ray = self.rays[id as usize];
-        let len = t - ray.birth;
+        let len = (t - ray.birth) * ray.speed;
         let tip = ray.a + ray.dir * len;
         let v = self.vertex(tip);
         self.rays[id as usize].end_len = len;
@@ -338,8 +338,13 @@ fn meet(p: &Ray, q: &Ray, tol: f64) -> Option<(f64, f64, bool)> {
     let t = if sign > 0.0 {
         t0
     } else {
-        // p reaches distance x at p.birth + x, q at q.birth + (q0 − x).
-        (0.5 * (q.birth + q0 - p.birth)).clamp(t0, t1)
+        // p reaches distance x at p.birth + x / v_p, q at q.birth + (q0 − x) / v_q.
+        let x = if p.speed == q.speed {
+            0.5 * (q.birth * p.speed + q0 - p.birth * p.speed)
+        } else {
+            (q.birth - p.birth + q0 / q.speed) / (1.0 / p.speed + 1.0 / q.speed)
+        };
+        x.clamp(t0, t1)
     };
     Some((t, along(t), false))
 }
@@ -356,6 +361,7 @@ mod tests {
             a,
             dir: (b - a).normalize(),
             birth,
+            speed: 1.0,
             marked: len,
             end_len: len,
             parent: NONE,
@@ -386,6 +392,10 @@ mod tests {
         // The same, but the other one was born 1 later: they meet where p has run 2.5.
         let late = ray(x(4.0), x(3.0), 1.0, inf);
         assert_eq!(meet(&p, &late, 1e-12), Some((2.5, 1.5, false)));
+        // Head on again, p twice as fast: they meet where p has run 8/3 (at time 8/3 · 1/2).
+        let fast = Ray { speed: 2.0, ..p };
+        let (s3, t3, _) = meet(&fast, &back, 1e-12).unwrap();
+        assert!((s3 - 8.0 / 3.0).abs() < 1e-12 && (t3 - 4.0 / 3.0).abs() < 1e-12);
         // Collinear, the same way: the one behind enters the other's trail at its start.
         let ahead = ray(x(3.0), x(4.0), 0.0, inf);
         assert_eq!(meet(&p, &ahead, 1e-12), Some((3.0, 0.0, false)));

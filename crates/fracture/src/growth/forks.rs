@@ -8,12 +8,13 @@ use alloc::vec::Vec;
 
 use glam::DVec2;
 
-use super::{NewEdge, Run, STEER_MIN_ANISOTROPY, STEER_MIN_TURN, Steer};
+use super::{NewEdge, Run, SPEED_STEP, STEER_MIN_ANISOTROPY, STEER_MIN_TURN, Steer};
 use crate::Outline;
 use crate::geom::{rotate, unit_at};
 use crate::params::{ForkChoice, FractureParams};
 use crate::pattern::{CrackEnd, NONE};
 use crate::rng::PatternRng;
+use crate::stress::Principal;
 
 /// A propagating crack tip: the edge it is growing now.
 #[derive(Debug, Clone, Copy)]
@@ -25,6 +26,10 @@ pub(super) struct Branch {
     /// Its entry's place in its tree's FIFO queue (the entries queued before it), or
     /// `u64::MAX` with the random fork choice.
     pub(super) seq: u64,
+    /// In steered growth, the turn from the direction across σ1 it runs at, as a unit
+    /// rotation (cos, sin): ± half its fork's branch angle, none (+x) for a micro-crack's
+    /// halves.
+    offset: DVec2,
 }
 
 /// The turns of wiggles and forks, radians.
@@ -52,6 +57,8 @@ pub(super) struct Trees {
     queues: Vec<VecDeque<u32>>,
     /// Scratch of the random fork choice: one tree's propagating branches.
     tree_alive: Vec<u32>,
+    /// The trees' origins, for the length of a running crack (crack arrest).
+    origins: Vec<DVec2>,
 }
 
 /// Appends branches `order` to a tree's FIFO queue (from which `popped` entries were taken
@@ -81,12 +88,16 @@ impl Trees {
         origins: &[DVec2],
         params: &FractureParams,
         outline: &Outline,
+        steer: Option<Steer<'_>>,
     ) {
+        self.origins.clear();
+        self.origins.extend_from_slice(origins);
         let Self {
             branches,
             alive,
             queues,
             tree_alive,
+            ..
         } = self;
         branches.clear();
         alive.clear();
@@ -113,6 +124,7 @@ impl Trees {
                 }
             };
             let v = run.vertex(o);
+            let speed = steer.map_or(1.0, |s| s.speed(s.field.principal(o)));
             let e1 = run.edges.len() as u32;
             let b1 = branches.len() as u32;
             for (k, dir) in [d, -d].into_iter().enumerate() {
@@ -124,6 +136,7 @@ impl Trees {
                     alive: true,
                     fresh: false,
                     seq: u64::MAX,
+                    offset: DVec2::X,
                 });
                 alive.push(b1 + k);
                 run.push_edge(NewEdge {
@@ -134,6 +147,7 @@ impl Trees {
                     sibling,
                     tree: t as u32,
                     birth: 0.0,
+                    speed,
                     branch: b1 + k,
                 });
             }
@@ -161,9 +175,10 @@ impl Trees {
     }
 
     /// Step 1 of a round, at its start (growth time `start`): every propagating edge that has
-    /// grown for a round wiggles with the wiggle probability and, in steered growth, turns
-    /// towards the direction across the local σ1 (a wiggle turns from the steered direction).
-    /// Either starts a new straight edge from the tip.
+    /// grown for a round, in steered growth, stops if its σ1 is below the arrest stress;
+    /// otherwise it wiggles with the wiggle probability and, in steered growth, turns towards
+    /// the direction across the local σ1 (a wiggle turns from the steered direction). Either
+    /// turn starts a new straight edge from the tip.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) fn wiggle(
@@ -177,11 +192,34 @@ impl Trees {
         steer: Option<Steer<'_>>,
     ) {
         let Self {
-            branches, alive, ..
+            branches,
+            alive,
+            origins,
+            ..
         } = self;
         for &b in alive.iter() {
             let br = &mut branches[b as usize];
             if !br.alive || core::mem::take(&mut br.fresh) {
+                continue;
+            }
+            let old = br.edge;
+            let ray = run.rays[old as usize];
+            let tip = ray.a + ray.dir * ((start - ray.birth) * ray.speed);
+            // The field at the tip, once: for the arrest, the turn and the speed.
+            let at_tip = steer.map(|s| (s, s.field.principal(tip)));
+            // Y σ1 √(π ℓ) < K_a, squared; ℓ is the tip's distance from its tree's origin.
+            if let Some((s, p)) = at_tip
+                && s.arrest_toughness > 0.0
+                && !(p.sigma1 > 0.0
+                    && p.sigma1
+                        * p.sigma1
+                        * core::f64::consts::PI
+                        * tip.distance(origins[branches[b as usize].tree as usize])
+                        >= s.arrest_toughness * s.arrest_toughness)
+            {
+                run.end_at(old, start, CrackEnd::Arrested);
+                branches[b as usize].alive = false;
+                run.arrested += 1;
                 continue;
             }
             let wiggles = params.wiggle_probability > 0.0 && rng.unit() < params.wiggle_probability;
@@ -190,16 +228,15 @@ impl Trees {
             } else {
                 0.0
             };
-            let old = branches[b as usize].edge;
             let (dir, tree) = {
                 let e = &run.edges[old as usize];
                 (e.dir, e.tree)
             };
-            let steered = steer.and_then(|s| {
-                let ray = &run.rays[old as usize];
-                steered_direction(s, ray.a + dir * (start - ray.birth), dir)
-            });
-            if wiggles || steered.is_some() {
+            let offset = branches[b as usize].offset;
+            let steered = at_tip.and_then(|(s, p)| steered_direction(s.steering, p, dir, offset));
+            let speed = at_tip.map_or(ray.speed, |(s, p)| s.speed(p));
+            let faster = (speed - ray.speed).abs() > SPEED_STEP * ray.speed;
+            if wiggles || steered.is_some() || faster {
                 if run.edges.len() - n_out >= params.max_edges {
                     continue;
                 }
@@ -215,15 +252,18 @@ impl Trees {
                     sibling: NONE,
                     tree,
                     birth: start,
+                    speed: if faster { speed } else { ray.speed },
                     branch: b,
                 });
             }
         }
     }
 
-    /// Step 3 of a round, at its end (growth time `end`): one fork per tree. Returns the
-    /// number of forks made.
+    /// Step 3 of a round, at its end (growth time `end`): one fork per tree. In steered
+    /// growth the children take the speed at the fork and keep their ± half branch angle as
+    /// their offset from the direction across σ1. Returns the number of forks made.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn fork(
         &mut self,
         run: &mut Run<'_>,
@@ -232,12 +272,14 @@ impl Trees {
         turns: &ForkAngles,
         end: f64,
         n_out: usize,
+        steer: Option<Steer<'_>>,
     ) -> usize {
         let Self {
             branches,
             alive,
             queues,
             tree_alive,
+            ..
         } = self;
         let mut forks = 0;
         for (t, queue) in queues.iter_mut().enumerate() {
@@ -281,6 +323,9 @@ impl Trees {
             };
             let v = run.end_at(old, end, CrackEnd::Forked);
             let tip = run.vertices[v as usize];
+            let speed = steer.map_or(run.rays[old as usize].speed, |s| {
+                s.speed(s.field.principal(tip))
+            });
             let c1 = run.edges.len() as u32;
             let b1 = branches.len() as u32;
             for (k, turn) in [0.5 * angle, -0.5 * angle].into_iter().enumerate() {
@@ -291,6 +336,11 @@ impl Trees {
                     alive: true,
                     fresh: true,
                     seq: u64::MAX,
+                    offset: if steer.is_some() {
+                        unit_at(turn)
+                    } else {
+                        DVec2::X
+                    },
                 });
                 alive.push(b1 + k);
                 let sibling = c1 + 1 - k;
@@ -302,6 +352,7 @@ impl Trees {
                     sibling,
                     tree,
                     birth: end,
+                    speed,
                     branch: b1 + k,
                 });
             }
@@ -333,14 +384,17 @@ impl Trees {
     }
 }
 
-/// The direction a tip at `tip` growing along `dir` turns to in steered growth: towards the
-/// direction across the local σ1 (mode I opening: the crack runs at right angles to the
-/// largest tension), the one of its two senses within 90° of `dir`, by the fraction
-/// `steering` of the angle between them. `None` where it does not turn: σ1 is not a tension
-/// there, the stress is nearly isotropic ([`STEER_MIN_ANISOTROPY`]), or the turn is below
-/// [`STEER_MIN_TURN`].
-fn steered_direction(steer: Steer<'_>, tip: DVec2, dir: DVec2) -> Option<DVec2> {
-    let p = steer.field.principal(tip);
+/// The direction a tip growing along `dir` where the stress is `p` turns to in steered
+/// growth: towards the direction across the local σ1 (mode I opening: the crack runs at right
+/// angles to the largest tension; the one of its two senses within 90° of `dir`) turned by the
+/// branch's `offset` (a fork's children keep their ± half branch angle to it, so they part
+/// instead of running on side by side), by the fraction `steering` of the angle between them.
+/// `None` where it does not turn: σ1 is not a tension there, the stress is nearly isotropic
+/// ([`STEER_MIN_ANISOTROPY`]), or the turn is below [`STEER_MIN_TURN`].
+fn steered_direction(steering: f64, p: Principal, dir: DVec2, offset: DVec2) -> Option<DVec2> {
+    if steering == 0.0 {
+        return None;
+    }
     let scale = p.sigma1.abs() + p.sigma2.abs();
     if !(p.sigma1 > 0.0 && scale > 0.0 && (p.sigma1 - p.sigma2) >= STEER_MIN_ANISOTROPY * scale) {
         return None;
@@ -349,13 +403,14 @@ fn steered_direction(steer: Steer<'_>, tip: DVec2, dir: DVec2) -> Option<DVec2> 
     if across.dot(dir) < 0.0 {
         across = -across;
     }
-    if steer.steering == 1.0 {
+    let target = offset.rotate(across);
+    if steering == 1.0 {
         // All the way: no angles needed (cos of the turn against cos of the least turn).
-        return (dir.dot(across) < COS_MIN_TURN).then_some(across);
+        return (dir.dot(target) < COS_MIN_TURN).then_some(target);
     }
-    // The signed angle from `dir` to `across`, in [−π/2, π/2].
-    let full = crate::math::atan2(dir.perp_dot(across), dir.dot(across));
-    let turn = steer.steering * full;
+    // The signed angle from `dir` to the target.
+    let full = crate::math::atan2(dir.perp_dot(target), dir.dot(target));
+    let turn = steering * full;
     (turn.abs() > STEER_MIN_TURN).then(|| rotate(dir, turn))
 }
 

@@ -16,10 +16,31 @@
 //!
 //! Growth ends when no edge propagates, or at a safety cap.
 //!
+//! # Steered growth
+//!
+//! [`Fracturer::grow_steered`](crate::Fracturer::grow_steered) adds a stress field and
+//! [`SteerParams`](crate::SteerParams). At the start of every round, before its wiggle, each
+//! tip that has grown for a round looks up the field at its tip, once:
+//!
+//! - it **arrests** (stops, dangling, drawing nothing) when Y σ1 √(π ℓ) < K_a, ℓ its distance
+//!   from its tree's origin;
+//! - it **turns** towards the direction across σ1, turned by its own offset (± half the branch
+//!   angle of the fork it came from, so two children part instead of running on side by
+//!   side), by the steering fraction;
+//! - with the **local fork spacing** its speed becomes the local crack length over a_c,
+//!   (σ_ref / σ1)² within [1/16, 16]. A round is still a_c of growth time for every tip, so
+//!   the paper's round structure (one fork per tree per round, the FIFO queue) is unchanged,
+//!   and the distance a branch runs between forks is the local crack length times its wait:
+//!   the pattern is locally scaled, fine where σ1 is high, coarse where it is low.
+//!
+//! A turn, or a speed more than 10 % off the edge's, starts a new straight edge at the tip (as
+//! a wiggle does); each edge keeps one speed, and a fork's children take the speed at the fork.
+//!
 //! # Time and collisions
 //!
-//! Growth runs in continuous time: every propagating tip advances at the same speed, one metre
-//! of crack per metre of *growth time* τ. Round 0 is τ ∈ [0, a_c/2] and round r ≥ 1 is
+//! Growth runs in continuous time: every propagating tip advances at a constant speed along its
+//! edge, one metre of crack per metre of *growth time* τ (in steered growth with the local fork
+//! spacing, its edge's own speed). Round 0 is τ ∈ [0, a_c/2] and round r ≥ 1 is
 //! τ ∈ (a_c/2 + (r − 1)·a_c, a_c/2 + r·a_c], so the fronts are exactly synchronous whatever
 //! a_c and the grid are, and no sub-step can skip a collision: the grid only has to find the
 //! pairs of edges that may meet, and the exact segment geometry says where and when.
@@ -84,7 +105,7 @@ use crate::outline::Outline;
 use crate::params::{FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG};
 use crate::pattern::{Crack, CrackEnd, CrackPattern, Edge, GrowthStats, NONE, Split};
 use crate::rng::PatternRng;
-use crate::stress::StressField;
+use crate::stress::{Principal, StressField};
 
 mod events;
 mod forks;
@@ -99,9 +120,39 @@ use forks::{Branch, ForkAngles, Trees};
 pub(crate) struct Steer<'a> {
     /// The pane's stress field.
     pub(crate) field: &'a dyn StressField,
-    /// How far each extension turns towards the direction across σ1, in `(0, 1]`.
+    /// How far each extension turns towards the direction across σ1, in `[0, 1]`.
     pub(crate) steering: f64,
+    /// The σ1 at which the pattern's crack length is the fork spacing, Pa, or `None` for the
+    /// uniform spacing.
+    pub(crate) reference_stress: Option<f64>,
+    /// K_a / Y, Pa·√m: a tip stops where σ1² π ℓ < (K_a / Y)² (0: never).
+    pub(crate) arrest_toughness: f64,
 }
+
+impl Steer<'_> {
+    /// The speed of a tip where the stress is `p`: the local crack length over the pattern's,
+    /// (σ_ref / σ1)² within [1 / [`MAX_LOCAL_SPACING`], [`MAX_LOCAL_SPACING`]] (the largest
+    /// where σ1 is not a tension); 1 with the uniform spacing.
+    #[inline]
+    pub(crate) fn speed(&self, p: Principal) -> f64 {
+        let Some(reference) = self.reference_stress else {
+            return 1.0;
+        };
+        if p.sigma1 > 0.0 {
+            let r = reference / p.sigma1;
+            (r * r).clamp(1.0 / MAX_LOCAL_SPACING, MAX_LOCAL_SPACING)
+        } else {
+            MAX_LOCAL_SPACING
+        }
+    }
+}
+
+/// The local crack length is at most this many times the pattern's (and at least its
+/// inverse): where σ1 falls to a quarter of the reference stress.
+pub(crate) const MAX_LOCAL_SPACING: f64 = 16.0;
+/// A tip with the local fork spacing starts a new straight edge, at a round's start, when
+/// its local crack length differs from its edge's by more than this fraction.
+pub(crate) const SPEED_STEP: f64 = 0.1;
 
 /// A tip turns only where the stress is this anisotropic, `(σ1 − σ2) / (|σ1| + |σ2|)`: where
 /// σ1 ≈ σ2 its direction is undefined (the centre of a uniformly loaded square pane).
@@ -127,8 +178,11 @@ struct Ray {
     a: DVec2,
     dir: DVec2,
     /// The growth time at which the tip is at `a` (−∞ for outline sides): the tip reaches
-    /// length s at time `birth + s`.
+    /// length s at time `birth + s / speed`.
     birth: f64,
+    /// Metres of crack per metre of growth time: 1 but with the local fork spacing of
+    /// steered growth, where it is the local crack length over a_c.
+    speed: f64,
     /// Length marked in the grid.
     marked: f64,
     /// Final length; +∞ while the edge propagates.
@@ -208,6 +262,8 @@ struct Run<'a> {
     /// (victim, other) of the scheduled collisions of two edges running head on along one
     /// line (computed while both propagated, their tips meet there at the same time).
     head_on: Vec<(u32, u32)>,
+    /// Tips stopped below the arrest toughness.
+    arrested: usize,
     /// Test only: leave the outline's sides out of the grid, so that tips escape.
     #[cfg(test)]
     unmarked_outline: bool,
@@ -236,6 +292,8 @@ struct NewEdge {
     tree: u32,
     /// The growth time at which its tip is at `a`.
     birth: f64,
+    /// Its tip's speed ([`Ray::speed`]).
+    speed: f64,
     /// Its branch (propagating tip).
     branch: u32,
 }
@@ -270,6 +328,7 @@ impl Run<'_> {
             a,
             dir,
             birth: f64::NEG_INFINITY,
+            speed: 1.0,
             marked: len,
             end_len: len,
             parent: NONE,
@@ -295,6 +354,7 @@ impl Run<'_> {
             sibling,
             tree,
             birth,
+            speed,
             branch,
         } = new;
         let id = self.edges.len() as u32;
@@ -315,6 +375,7 @@ impl Run<'_> {
             a,
             dir,
             birth,
+            speed,
             marked: 0.0,
             end_len: f64::INFINITY,
             parent,
@@ -395,6 +456,7 @@ impl GrowthScratch {
             escaped: 0,
             popped: core::mem::take(&mut self.popped),
             head_on: Vec::new(),
+            arrested: 0,
             #[cfg(test)]
             unmarked_outline: self.unmarked_outline,
         };
@@ -414,7 +476,7 @@ impl GrowthScratch {
         let mut rng = PatternRng::new(params.seed);
         let trees = &mut self.trees;
         // Round 0 (growth time 0 to a_c / 2): the micro-cracks' halves grow to a_c / 2.
-        trees.plant(&mut run, &mut rng, &origins, params, outline);
+        trees.plant(&mut run, &mut rng, &origins, params, outline, steer);
         let end0 = round_end(0, a_c);
         run.extend_due(0, end0, &mut trees.branches);
         run.run_until(end0, &mut trees.branches);
@@ -449,7 +511,7 @@ impl GrowthScratch {
             run.extend_due(run.round, end, &mut trees.branches);
             run.run_until(end, &mut trees.branches);
             // 3. One fork per tree, at the end of the round.
-            forks += trees.fork(&mut run, &mut rng, params, &turns, end, n_out);
+            forks += trees.fork(&mut run, &mut rng, params, &turns, end, n_out, steer);
         }
         // Tips still propagating at a cap end where they are; they dangle.
         let now = round_end(run.round, a_c);
@@ -476,6 +538,7 @@ impl GrowthScratch {
             edges: cracks.len(),
             forks,
             collisions: run.collisions,
+            arrested: run.arrested,
             capped: capped || run.escaped > 0,
             grid: run.grid.memory(),
         };

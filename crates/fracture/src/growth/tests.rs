@@ -1,11 +1,12 @@
 //! The growth's unit tests: the safety net, corners, exactness against the stretch and the
 //! grid, and the grid memory a pattern costs.
 
+use alloc::vec::Vec;
 use glam::DVec2;
 
 use super::{AHEAD_CELLS, AHEAD_ROUNDS};
 use crate::geom::cross;
-use crate::params::{ForkChoice, FractureParams};
+use crate::params::{ForkChoice, FractureParams, SteerParams};
 use crate::pattern::{Crack, CrackEnd, CrackPattern};
 use crate::{Fracturer, Outline};
 
@@ -96,7 +97,10 @@ mod exactness {
     use super::*;
 
     /// The first crack that differs in any bit, if one does.
-    fn first_difference(a: &CrackPattern, b: &CrackPattern) -> Option<(usize, Crack, Crack)> {
+    pub(super) fn first_difference(
+        a: &CrackPattern,
+        b: &CrackPattern,
+    ) -> Option<(usize, Crack, Crack)> {
         a.cracks()
             .iter()
             .zip(b.cracks())
@@ -204,6 +208,57 @@ mod exactness {
                 assert!(f.fragments(&other) == fragments, "grid {grid}");
             }
         }
+    }
+}
+
+/// Steered growth with the local fork spacing and arrest (tips of many speeds) is as exact:
+/// the same pattern to the bit whatever the stretch marked ahead and the grid.
+#[test]
+fn a_steered_pattern_depends_neither_on_the_stretch_nor_on_the_grid() {
+    let o = Outline::rectangle(1.2, 1.0).unwrap();
+    let field = blast_field(DVec2::new(0.4, 0.6));
+    let peak = field.grid.max_sigma1().unwrap();
+    let steer = SteerParams {
+        steering: 1.0,
+        reference_stress: Some(peak.0),
+        arrest_toughness: 0.75e6 / 1.12,
+    };
+    let p = FractureParams {
+        crack_length: 0.006,
+        origins: alloc::vec![field.grid.centre(peak.1, peak.2)],
+        angle_variation_deg: 20.0,
+        wiggle_probability: 0.3,
+        wiggle_angle_deg: 20.0,
+        grid_resolution: 1024,
+        seed: 4,
+        ..FractureParams::DEFAULT
+    };
+    let mut f = Fracturer::new();
+    let s = Fracturer::steer(&field.grid, &steer).unwrap();
+    let base = f.growth.grow(&o, &p, 1.0, s).unwrap();
+    let fragments = f.fragments(&base);
+    assert!(base.cracks().len() > 300 && fragments.len() > 40);
+    for scale in [0.05, 3.0] {
+        let other = f.growth.grow(&o, &p, scale, s).unwrap();
+        assert_eq!(
+            exactness::first_difference(&base, &other),
+            None,
+            "scale {scale}"
+        );
+        assert!(f.fragments(&other) == fragments, "scale {scale}");
+    }
+    for grid in [256, 4096] {
+        let q = FractureParams {
+            grid_resolution: grid,
+            ..p.clone()
+        };
+        let other = f.grow_steered(&o, &q, &field.grid, &steer).unwrap();
+        assert_eq!(
+            exactness::first_difference(&base, &other),
+            None,
+            "grid {grid}"
+        );
+        assert!(f.fragments(&other) == fragments, "grid {grid}");
     }
 }
 
@@ -355,16 +410,22 @@ fn steering_zero_is_plain_growth_to_the_bit() {
         };
         let mut f = Fracturer::new();
         let plain = f.grow(&o, &p).unwrap();
-        let zero = f.grow_steered(&o, &p, &field, 0.0).unwrap();
+        let zero = f
+            .grow_steered(&o, &p, &field, &SteerParams::steering(0.0))
+            .unwrap();
         assert_eq!(plain.cracks(), zero.cracks());
-        let steered = f.grow_steered(&o, &p, &field, 1.0).unwrap();
+        let steered = f
+            .grow_steered(&o, &p, &field, &SteerParams::steering(1.0))
+            .unwrap();
         assert_ne!(
             plain.cracks(),
             steered.cracks(),
             "steering changes the pattern"
         );
         // Same field, seed and steering: the same pattern.
-        let again = Fracturer::new().grow_steered(&o, &p, &field, 1.0).unwrap();
+        let again = Fracturer::new()
+            .grow_steered(&o, &p, &field, &SteerParams::steering(1.0))
+            .unwrap();
         assert_eq!(steered.cracks(), again.cracks());
     }
 }
@@ -374,8 +435,10 @@ fn steering_zero_is_plain_growth_to_the_bit() {
 /// lies above unsteered. The tips steer in the field sampled on its 32 × 32 grid (nearest
 /// cell); the angles are measured in the exact field. A charge on the crack origin leaves
 /// little to steer: the plate's own field already has σ1 tangential around the centre, so the
-/// unsteered radial cracks run nearly across it (measured 0.80-0.93); an origin away from the
-/// charge gives the cracks more to turn.
+/// unsteered radial cracks run nearly across it (measured 0.87-0.93); an origin away from the
+/// charge gives the cracks more to turn (0.67-0.85). Steered, a fork's children keep their
+/// ± half branch angle (17.5° ± 10°) to the direction across σ1, so the mean |sin| stays near
+/// cos 17.5° = 0.95 (measured 0.94-0.95).
 #[test]
 fn steered_cracks_run_across_sigma1() {
     let o = Outline::rectangle(1.2, 1.0).unwrap();
@@ -396,14 +459,22 @@ fn steered_cracks_run_across_sigma1() {
             let mut f = Fracturer::new();
             let grid = &field.grid;
             let free = across_sigma1(&f.grow(&o, &p).unwrap(), &field);
-            let half = across_sigma1(&f.grow_steered(&o, &p, grid, 0.5).unwrap(), &field);
-            let full = across_sigma1(&f.grow_steered(&o, &p, grid, 1.0).unwrap(), &field);
+            let half = across_sigma1(
+                &f.grow_steered(&o, &p, grid, &SteerParams::steering(0.5))
+                    .unwrap(),
+                &field,
+            );
+            let full = across_sigma1(
+                &f.grow_steered(&o, &p, grid, &SteerParams::steering(1.0))
+                    .unwrap(),
+                &field,
+            );
             let case = alloc::format!(
                 "charge at {at}, origin {origin}, seed {seed}: mean |sin| {free:.3} unsteered, \
                  {half:.3} half, {full:.3} steered"
             );
             assert!(full >= 0.8, "{case}");
-            assert!(full > free + 0.05, "{case}");
+            assert!(full > free + 0.02, "{case}");
             assert!(half > free, "{case}");
             gain += (full - free) / 6.0;
         }
@@ -417,8 +488,264 @@ fn steering_out_of_range_is_an_error() {
     let field = blast_field(DVec2::new(0.6, 0.5));
     for s in [-0.1, 1.5, f64::NAN] {
         let e = Fracturer::new()
-            .grow_steered(&o, &FractureParams::DEFAULT, &field, s)
+            .grow_steered(
+                &o,
+                &FractureParams::DEFAULT,
+                &field,
+                &SteerParams::steering(s),
+            )
             .unwrap_err();
         assert!(alloc::format!("{e}").contains("steering"), "{e}");
     }
+}
+
+/// A field of σ1 = `s0 + slope · x` along y (σ2 = 0): cracks across it run along x.
+struct Linear {
+    s0: f64,
+    slope: f64,
+}
+
+impl crate::stress::StressField for Linear {
+    fn principal(&self, p: DVec2) -> crate::stress::Principal {
+        crate::stress::Principal {
+            sigma1: self.s0 + self.slope * p.x,
+            sigma2: 0.0,
+            angle_deg: 90.0,
+        }
+    }
+}
+
+/// A stress-free steering (none), only the local spacing and the arrest of `steer`.
+fn spacing_only(reference: f64, arrest: f64) -> SteerParams {
+    SteerParams {
+        steering: 0.0,
+        reference_stress: Some(reference),
+        arrest_toughness: arrest,
+    }
+}
+
+/// The local crack length is a_c (σ_ref / σ1)²: in a uniform field at the reference stress
+/// the pattern is the plain one to the bit, and at half of it the plain pattern of four times
+/// the crack length (Griffith's scaling, to rounding).
+#[test]
+fn local_spacing_scales_the_crack_length_as_one_over_sigma_squared() {
+    let o = Outline::rectangle(1.2, 1.0).unwrap();
+    for wiggle in [0.0, 0.3] {
+        let p = FractureParams {
+            crack_length: 0.01,
+            origins: alloc::vec![DVec2::new(0.5, 0.45)],
+            wiggle_probability: wiggle,
+            wiggle_angle_deg: 20.0,
+            angle_variation_deg: 20.0,
+            seed: 3,
+            ..FractureParams::DEFAULT
+        };
+        let mut f = Fracturer::new();
+        let at_reference = Linear {
+            s0: 40e6,
+            slope: 0.0,
+        };
+        let plain = f.grow(&o, &p).unwrap();
+        let same = f
+            .grow_steered(&o, &p, &at_reference, &spacing_only(40e6, 0.0))
+            .unwrap();
+        assert_eq!(plain.cracks(), same.cracks());
+
+        let half = Linear {
+            s0: 20e6,
+            slope: 0.0,
+        };
+        let local = f
+            .grow_steered(&o, &p, &half, &spacing_only(40e6, 0.0))
+            .unwrap();
+        let four = f
+            .grow(
+                &o,
+                &FractureParams {
+                    crack_length: 0.04,
+                    ..p.clone()
+                },
+            )
+            .unwrap();
+        assert!(four.cracks().len() > 20, "{}", four.cracks().len());
+        assert_eq!(local.cracks().len(), four.cracks().len());
+        for (a, b) in local.cracks().iter().zip(four.cracks()) {
+            assert!(
+                a.start.distance(b.start) < 1e-9 && a.end.distance(b.end) < 1e-9,
+                "{a:?} against {b:?}"
+            );
+            assert_eq!((a.tree, a.parent, a.ended), (b.tree, b.parent, b.ended));
+        }
+    }
+}
+
+/// Fragments are smaller where σ1 is higher: with the local spacing the rank correlation of
+/// a fragment's area with σ1 at its centroid is ≤ −0.2 in the blast field with steering 1
+/// (measured −0.34 to −0.47), and lower by more than 0.3 than with the uniform spacing, steered
+/// or not (unsteered and uniform it is positive, +0.2 to +0.4: the radial pattern's wedges
+/// are widest at the origin; unsteered with the local spacing it is −0.36 to +0.02).
+#[test]
+fn local_spacing_makes_fragments_smaller_where_the_stress_is_higher() {
+    use crate::stress::StressField as _;
+    let o = Outline::rectangle(1.2, 1.0).unwrap();
+    let field = blast_field(DVec2::new(0.4, 0.6));
+    let peak = field.grid.max_sigma1().unwrap();
+    let origin = field.grid.centre(peak.1, peak.2);
+    let rank = |v: &[f64]| {
+        let mut order: Vec<usize> = (0..v.len()).collect();
+        order.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
+        let mut r = alloc::vec![0.0; v.len()];
+        for (k, &i) in order.iter().enumerate() {
+            r[i] = k as f64;
+        }
+        r
+    };
+    let spearman = |a: &[f64], b: &[f64]| {
+        let (ra, rb) = (rank(a), rank(b));
+        let n = a.len() as f64;
+        let (ma, mb) = (ra.iter().sum::<f64>() / n, rb.iter().sum::<f64>() / n);
+        let cov: f64 = ra.iter().zip(&rb).map(|(x, y)| (x - ma) * (y - mb)).sum();
+        let va: f64 = ra.iter().map(|x| (x - ma) * (x - ma)).sum();
+        let vb: f64 = rb.iter().map(|y| (y - mb) * (y - mb)).sum();
+        cov / crate::math::sqrt(va * vb)
+    };
+    let mut f = Fracturer::new();
+    for steering in [0.0, 1.0] {
+        let (mut local_sum, mut uniform_sum) = (0.0, 0.0);
+        for seed in 1..=3 {
+            let p = FractureParams {
+                crack_length: 0.012,
+                origins: alloc::vec![origin],
+                angle_variation_deg: 20.0,
+                wiggle_probability: 0.3,
+                wiggle_angle_deg: 20.0,
+                grid_resolution: 1024,
+                seed,
+                ..FractureParams::DEFAULT
+            };
+            let mut correlation = |reference: Option<f64>| {
+                let steer = SteerParams {
+                    steering,
+                    reference_stress: reference,
+                    arrest_toughness: 0.0,
+                };
+                let pattern = f.grow_steered(&o, &p, &field.grid, &steer).unwrap();
+                let fragments = f.fragments(&pattern);
+                assert!(fragments.len() > 20, "{} fragments", fragments.len());
+                let (areas, stress): (Vec<f64>, Vec<f64>) = fragments
+                    .iter()
+                    .map(|fr| (fr.area, field.principal(centroid(&fr.polygon)).sigma1))
+                    .unzip();
+                spearman(&areas, &stress)
+            };
+            let local = correlation(Some(peak.0));
+            let uniform = correlation(None);
+            let case = alloc::format!(
+                "steering {steering}, seed {seed}: {local} local, {uniform} uniform"
+            );
+            assert!(local < uniform - 0.3, "{case}");
+            if steering == 1.0 {
+                assert!(local <= -0.2, "{case}");
+            }
+            local_sum += local;
+            uniform_sum += uniform;
+        }
+        assert!(
+            steering == 0.0 || local_sum / 3.0 <= -0.2,
+            "steering {steering}: mean {} local against {} uniform",
+            local_sum / 3.0,
+            uniform_sum / 3.0
+        );
+    }
+}
+
+/// A tip stops where Y σ1 √(π ℓ) falls below K_a / Y's K_a, ℓ its distance from the origin:
+/// in a field falling to zero along x every arrested tip is where the criterion fails for its
+/// ℓ, in the low-stress half, and the count is the stats' one. Without arrest nothing arrests; in a compression every tip stops at once.
+#[test]
+fn cracks_arrest_where_the_stress_intensity_falls_below_the_toughness() {
+    use crate::stress::StressField as _;
+    let o = Outline::rectangle(2.0, 1.0).unwrap();
+    let origin = DVec2::new(0.3, 0.5);
+    let field = Linear {
+        s0: 60e6,
+        slope: -30e6,
+    };
+    // K_IC / Y of glass (0.75 MPa √m, a shallow flaw's 1.12).
+    let toughness = 0.75e6 / 1.12;
+    let p = FractureParams {
+        crack_length: 0.02,
+        origins: alloc::vec![origin],
+        angle_variation_deg: 20.0,
+        seed: 5,
+        ..FractureParams::DEFAULT
+    };
+    let mut f = Fracturer::new();
+    let steer = SteerParams {
+        steering: 1.0,
+        reference_stress: None,
+        arrest_toughness: toughness,
+    };
+    let pattern = f.grow_steered(&o, &p, &field, &steer).unwrap();
+    let intensity = |q: DVec2| {
+        let s = field.principal(q).sigma1.max(0.0);
+        s * crate::math::sqrt(core::f64::consts::PI * q.distance(origin))
+    };
+    let arrested: Vec<&Crack> = pattern
+        .cracks()
+        .iter()
+        .filter(|c| c.ended == CrackEnd::Arrested)
+        .collect();
+    assert!(arrested.len() >= 4, "{} arrested", arrested.len());
+    assert_eq!(pattern.stats().arrested, arrested.len());
+    for c in &arrested {
+        assert!(intensity(c.end) < toughness, "{c:?}");
+        // σ1 reaches 0 at x = 2: every arrest lies short of it, past the middle.
+        assert!(c.end.x > 1.0 && c.end.x < 2.0, "{c:?}");
+    }
+    let free = f
+        .grow_steered(&o, &p, &field, &SteerParams::steering(1.0))
+        .unwrap();
+    assert_eq!(free.stats().arrested, 0);
+    assert!(free.cracks().iter().all(|c| c.ended != CrackEnd::Arrested));
+    // A compression everywhere: the micro-crack's two halves stop at round 1's start.
+    let squeeze = Linear {
+        s0: -1e6,
+        slope: 0.0,
+    };
+    let stopped = f.grow_steered(&o, &p, &squeeze, &steer).unwrap();
+    assert_eq!(stopped.cracks().len(), 2);
+    assert_eq!(stopped.stats().arrested, 2);
+}
+
+#[test]
+fn steer_params_out_of_range_are_errors() {
+    let o = Outline::rectangle(1.2, 1.0).unwrap();
+    let field = Linear {
+        s0: 1e6,
+        slope: 0.0,
+    };
+    for (steer, name) in [
+        (spacing_only(0.0, 0.0), "reference_stress"),
+        (spacing_only(f64::INFINITY, 0.0), "reference_stress"),
+        (spacing_only(1e6, -1.0), "arrest_toughness"),
+        (spacing_only(1e6, f64::NAN), "arrest_toughness"),
+    ] {
+        let e = Fracturer::new()
+            .grow_steered(&o, &FractureParams::DEFAULT, &field, &steer)
+            .unwrap_err();
+        assert!(alloc::format!("{e}").contains(name), "{e}");
+    }
+}
+
+/// The area centroid of a simple polygon.
+fn centroid(poly: &[DVec2]) -> DVec2 {
+    let (mut a, mut c) = (0.0, DVec2::ZERO);
+    for (i, &p) in poly.iter().enumerate() {
+        let q = poly[(i + 1) % poly.len()];
+        let w = cross(p, q);
+        a += w;
+        c += (p + q) * w;
+    }
+    c / (3.0 * a)
 }
