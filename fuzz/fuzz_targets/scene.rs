@@ -48,6 +48,9 @@ enum Fracture {
     Coupled {
         angles: [Option<Num>; 4],
         crack_scale: Option<Num>,
+        steering: Option<Num>,
+        spacing: Option<String>,
+        arrest: Option<bool>,
     },
     Manual {
         crack_length: Option<Num>,
@@ -260,10 +263,20 @@ fn render(s: &Scene) -> String {
                 Fracture::Coupled {
                     angles: a,
                     crack_scale,
+                    steering,
+                    spacing,
+                    arrest,
                 } => {
                     t.push_str("mode = \"coupled\"\n");
                     angles(&mut t, a);
                     field(&mut t, "crack_scale", crack_scale.map(|n| float(n.get())));
+                    field(&mut t, "steering", steering.map(|n| float(n.get())));
+                    if let Some(sp) = spacing {
+                        t.push_str(&format!("spacing = {sp:?}\n"));
+                    }
+                    if let Some(a) = arrest {
+                        t.push_str(&format!("arrest = {a}\n"));
+                    }
                 }
                 Fracture::Manual {
                     crack_length,

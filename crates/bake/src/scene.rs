@@ -195,8 +195,10 @@ fn one() -> f64 {
 pub enum FractureSpec {
     /// The pane stays whole and is pushed as one body.
     None,
-    /// The blast pressure on the pane sets the crack length (Griffith coupling); the crack
-    /// origin is the point of the pane nearest the charge.
+    /// The pane's bending-stress field under the blast decides: it holds below the glass's
+    /// breaking stress; otherwise the Griffith length at the peak σ1 sets the crack length,
+    /// the cracks start at the peak and grow steered in the field (see the bake's fracture
+    /// docs).
     Coupled {
         /// Branch angle between the two children of a fork, degrees. Default 35.
         #[serde(default = "default_branch")]
@@ -211,9 +213,22 @@ pub enum FractureSpec {
         #[serde(default = "default_wiggle")]
         wiggle_angle_deg: f64,
         /// Pattern crack length per metre of Griffith flaw length (see the bake's coupling
-        /// docs). Default 5e5.
+        /// docs). Default 5.3e3.
         #[serde(default = "default_crack_scale")]
         crack_scale: f64,
+        /// How far each crack extension turns towards the direction across the local σ1, 0
+        /// to 1 (0: the paper's directions). Default 1.
+        #[serde(default = "one")]
+        steering: f64,
+        /// The crack length: `"local"`, a_c · (σ1_peak / σ1)², so fragments are smaller
+        /// where the stress is higher, or `"uniform"`, a_c everywhere (the paper's). Default
+        /// `"local"`.
+        #[serde(default)]
+        spacing: Spacing,
+        /// Whether a crack tip stops where its running crack's stress intensity falls below
+        /// the glass's fracture toughness. Default true.
+        #[serde(default = "yes")]
+        arrest: bool,
     },
     /// The animator's parameters (the paper's uncoupled mode of section 4).
     Manual {
@@ -238,8 +253,23 @@ pub enum FractureSpec {
     },
 }
 
+/// The crack length of the coupled mode ([`FractureSpec::Coupled`]).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Spacing {
+    /// a_c · (σ1_peak / σ1)²: fine where the stress is high, coarse where it is low.
+    #[default]
+    Local,
+    /// a_c everywhere.
+    Uniform,
+}
+
+fn yes() -> bool {
+    true
+}
+
 fn default_crack_scale() -> f64 {
-    fracture::coupling::DEFAULT_CRACK_SCALE
+    fracture::coupling::DEFAULT_FIELD_CRACK_SCALE
 }
 fn default_branch() -> f64 {
     35.0
@@ -303,6 +333,9 @@ impl FractureSpec {
             wiggle_probability: default_wiggle_prob(),
             wiggle_angle_deg: default_wiggle(),
             crack_scale: default_crack_scale(),
+            steering: 1.0,
+            spacing: Spacing::Local,
+            arrest: true,
         }
     }
 }
@@ -665,6 +698,11 @@ impl LoadedScene {
                         if !(crack_scale.is_finite() && *crack_scale > 0.0) =>
                     {
                         return self.fail(format!("{at}: fracture.crack_scale must be a finite number > 0, got {crack_scale}"));
+                    }
+                    FractureSpec::Coupled { steering, .. } if !(0.0..=1.0).contains(steering) => {
+                        return self.fail(format!(
+                            "{at}: fracture.steering must be in [0, 1], got {steering}"
+                        ));
                     }
                     FractureSpec::Manual { crack_length, .. }
                         if !(crack_length.is_finite() && *crack_length > 0.0) =>

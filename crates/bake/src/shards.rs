@@ -1,37 +1,54 @@
 //! The fracture step of the bake: a pane and a charge → shards as rigid bodies.
 //!
-//! The physics is the fracture crate's ([`fracture::coupling`]): the peak reflected pressure at
-//! the point of the pane nearest the charge gives the plate's peak bending stress; below the
-//! glass's breaking stress the pane holds, above it the Griffith length `a_c` times the scene's
-//! `crack_scale` is the pattern's crack length, and the cracks start at that nearest point. The
-//! manual mode takes the scene's crack length and origin instead.
+//! The physics is the fracture crate's. In the coupled mode (the default) each charge loads
+//! the pane's whole bending-stress field ([`fracture::coupling::Pane::respond_to_blast_stress`]:
+//! the Navier series of the simply supported plate under the reflected pressure at every
+//! point, times the dynamic load factor of its first mode under the actual pulse) on 32 cells
+//! along the longer side. Below the glass's breaking stress the pane holds; above it the
+//! Griffith length at the peak σ1 times the scene's `crack_scale` is the pattern's crack
+//! length, and the cracks start at the peak. They grow steered in the field of the strongest
+//! charge sampled on 128 cells along the longer side ([`fracture::Fracturer::shatter_steered`]),
+//! by the scene's `steering` (default 1), with the local crack length (`spacing = "local"`,
+//! the default: fragments smaller where σ1 is higher) and crack arrest (`arrest = true`, the
+//! default). The manual mode takes the scene's crack length and origin instead, unsteered.
 //!
 //! With several charges, each is judged on its own (the superposition of their pulses that
 //! moves the shards is the loader's, not the fracture's): the peak pressure is the largest, the
 //! crack length the shortest of the charges that break the pane, and every charge that breaks
-//! it starts cracks at its nearest point (one tree per charge, the strongest first; an origin
-//! within a crack length of an earlier one is dropped). The manual mode's default origin is the
-//! point nearest the strongest charge. [`fracture::shatter()`] then
-//! grows the pattern and turns every fragment into a shard with its prism mesh, render mesh
-//! and exact mass properties; this module places the shards in the scene and names them.
+//! it starts cracks at its own peak (one tree per charge, the strongest first; an origin
+//! within a crack length of an earlier one is dropped); the cracks steer in the strongest
+//! charge's field. The manual mode's default origin is the point nearest the strongest charge.
+//! The fracture crate then grows the pattern and turns every fragment into a shard with its
+//! prism mesh, render mesh and exact mass properties; this module places the shards in the
+//! scene and names them.
 
 use blast_core::body::Pose;
 use blast_core::curves::Charge;
 use blast_core::mesh::{MassProperties, Mesh};
 use fracture::convex::{convex_pieces, simplify_outline};
-use fracture::coupling::{self, CouplingParams, Material as FractureMaterial, Pane};
-use fracture::shatter::{ShatterParams, shatter};
+use fracture::coupling::{
+    self, CouplingParams, Material as FractureMaterial, Pane, StressResponse,
+};
+use fracture::shatter::ShatterParams;
+use fracture::stress::BlastStressParams;
 use fracture::triangulate::triangulate;
-use fracture::{FractureParams, Outline};
+use fracture::{FractureParams, Fracturer, Outline};
 use glam::{DVec2, DVec3};
 
 use crate::error::BakeError;
 use crate::glb;
 use crate::pattern::PatternDrawing;
-use crate::scene::{FractureSpec, LoadedScene, ObjectSpec, ShapeSpec};
+use crate::pattern::blast::{steer_cells, steer_params, stress_cells};
+use crate::scene::{FractureSpec, LoadedScene, ObjectSpec, ShapeSpec, Spacing};
 
 /// Occupancy-grid resolution the bake grows patterns on (cells on the longer side).
 pub const GRID: u32 = 2048;
+
+/// Fragments smaller than this, m² (1 mm²), are glass dust, left out of the scene: a speck
+/// at a crack's end on the outline can be a tenth of a micrometre across, and the blast on
+/// its broken sides, thousands of times its face, would fling it at hundreds of metres per
+/// second. Their count and mass are reported ([`PaneReport::specks`]).
+pub const SPECK_AREA: f64 = 1e-6;
 
 /// What the fracture step did to a pane.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,8 +62,10 @@ pub struct PaneReport {
     pub griffith_crack_length: Option<f64>,
     /// Crack length used, m (`None` if the pane did not break).
     pub crack_length: Option<f64>,
-    /// Number of fragments (1 if whole).
+    /// Number of fragments (1 if whole), specks included.
     pub fragments: usize,
+    /// Fragments under [`SPECK_AREA`] left out of the scene (glass dust), and their mass, kg.
+    pub specks: (usize, f64),
     /// The crack pattern as PNG bytes, if drawn.
     pub pattern_png: Option<Vec<u8>>,
 }
@@ -137,6 +156,7 @@ pub(crate) fn fracture_pane(
         griffith_crack_length: None,
         crack_length: None,
         fragments: 1,
+        specks: (0, 0.0),
         pattern_png: None,
     };
     // The plain load of the strongest charge (the first of equal ones). The coupled mode gets
@@ -161,9 +181,15 @@ pub(crate) fn fracture_pane(
         report.peak_pressure = strongest()?.peak_pressure;
         return Ok((report, None));
     };
-    let (crack_length, origins) = match fracture_spec {
+    let (crack_length, origins, steer) = match fracture_spec {
         FractureSpec::None => return Ok((report, None)),
-        FractureSpec::Coupled { crack_scale, .. } => {
+        FractureSpec::Coupled {
+            crack_scale,
+            steering,
+            spacing,
+            arrest,
+            ..
+        } => {
             let pane = Pane {
                 width,
                 height,
@@ -177,18 +203,38 @@ pub(crate) fn fracture_pane(
                 crack_scale,
                 grid_resolution: GRID,
             };
+            let (nx, ny) = stress_cells(width, height);
+            let stress_params = BlastStressParams {
+                nx,
+                ny,
+                ..BlastStressParams::DEFAULT
+            };
             let mut seeds = Vec::new();
+            let mut strongest: Option<StressResponse> = None;
             for charge in job.charges {
                 let response = pane
-                    .respond_to_charge(charge, job.pose, &coupling)
+                    .respond_to_blast_stress(charge, job.pose, &coupling, &stress_params)
                     .map_err(|error| BakeError::Coupling {
                         scene: scene.clone(),
                         object: name.into(),
                         error,
                     })?;
-                report.peak_pressure = report.peak_pressure.max(response.load.peak_pressure);
+                let peak_pressure = response
+                    .stress
+                    .peak_pressure
+                    .values()
+                    .iter()
+                    .copied()
+                    .fold(0.0, f64::max);
+                report.peak_pressure = report.peak_pressure.max(peak_pressure);
                 if let Some(seed) = response.seed {
-                    seeds.push((response.load.peak_pressure, seed));
+                    seeds.push((response.peak_sigma1, seed));
+                }
+                if strongest
+                    .as_ref()
+                    .is_none_or(|s| response.peak_sigma1 > s.peak_sigma1)
+                {
+                    strongest = Some(response);
                 }
             }
             seeds.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -208,7 +254,27 @@ pub(crate) fn fracture_pane(
                     origins.push(seed.origin);
                 }
             }
-            (crack_length, origins)
+            // Some: a seed came from a charge, and the strongest is at least as strong.
+            let strongest = strongest.expect("a charge broke the pane");
+            let (sx, sy) = steer_cells(width, height);
+            let field =
+                strongest
+                    .stress
+                    .field
+                    .grid(sx, sy)
+                    .map_err(|error| BakeError::Coupling {
+                        scene: scene.clone(),
+                        object: name.into(),
+                        error: fracture::coupling::CouplingError::Stress(error),
+                    })?;
+            let steer = steer_params(
+                &pane.material,
+                strongest.peak_sigma1,
+                steering,
+                spacing == Spacing::Local,
+                arrest,
+            );
+            (crack_length, origins, Some((field, steer)))
         }
         FractureSpec::Manual {
             crack_length,
@@ -226,6 +292,7 @@ pub(crate) fn fracture_pane(
                     DVec2::splat(inset),
                     DVec2::new(width - inset, height - inset),
                 )],
+                None,
             )
         }
     };
@@ -242,15 +309,17 @@ pub(crate) fn fracture_pane(
         seed: job.seed,
         ..FractureParams::DEFAULT
     };
-    let shattered = shatter(
-        &outline,
-        &params,
-        &ShatterParams {
-            thickness,
-            density: job.density,
-            uv: None,
-        },
-    )
+    let slab = ShatterParams {
+        thickness,
+        density: job.density,
+        uv: None,
+    };
+    let shattered = match &steer {
+        None => Fracturer::new().shatter(&outline, &params, &slab),
+        Some((field, steer)) => {
+            Fracturer::new().shatter_steered(&outline, &params, &slab, field, steer)
+        }
+    }
     .map_err(broken)?;
     report.crack_length = Some(crack_length);
     report.fragments = shattered.shards.len();
@@ -273,6 +342,14 @@ pub(crate) fn fracture_pane(
         .shards
         .into_iter()
         .enumerate()
+        .filter(|(_, shard)| {
+            let speck = shard.fragment.area < SPECK_AREA;
+            if speck {
+                report.specks.0 += 1;
+                report.specks.1 += shard.mass.mass;
+            }
+            !speck
+        })
         .map(|(k, shard)| {
             let vertices = shard
                 .mesh

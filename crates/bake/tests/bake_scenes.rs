@@ -244,7 +244,7 @@ fn same_scene_and_seed_give_the_same_bytes() {
     );
 }
 
-const GOLDEN_WINDOW_DIGEST: u64 = 0xaed6_f8f4_9e6d_5b12;
+const GOLDEN_WINDOW_DIGEST: u64 = 0x5bd8_7976_f7b9_9fe2;
 
 fn bake_cli(dir: &Path, args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_bake"))

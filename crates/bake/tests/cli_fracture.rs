@@ -357,13 +357,14 @@ fn a_near_charge_breaks_the_pane() {
 #[test]
 fn more_charge_gives_more_fragments() {
     let dir = tempfile::tempdir().unwrap();
-    let counts: Vec<usize> = ["1", "3", "5"]
+    // Unclamped crack lengths on the 512-cell grid (0.19 m to 7 mm).
+    let counts: Vec<usize> = ["0.1", "0.2", "0.5", "1"]
         .iter()
         .map(|tnt| fragment_count(&blast_json(dir.path(), tnt, "2", &[])))
         .collect();
     assert!(
         counts.windows(2).all(|w| w[0] < w[1]),
-        "fragments for 1, 3, 5 kg at 2 m: {counts:?}"
+        "fragments for 0.1, 0.2, 0.5, 1 kg at 2 m: {counts:?}"
     );
 }
 
@@ -459,13 +460,13 @@ fn summary_crack_length(args: &[&str]) -> String {
 
 #[test]
 fn the_pattern_is_griffiths_from_the_stress_peak_unless_told_otherwise() {
-    use fracture::coupling::{DEFAULT_CRACK_SCALE, Material};
+    use fracture::coupling::{DEFAULT_FIELD_CRACK_SCALE, Material};
 
     let dir = tempfile::tempdir().unwrap();
-    let blast = ["--load", "blast", "--tnt", "2", "--standoff", "2"];
-    let v = blast_json(dir.path(), "2", "2", &[]);
+    let blast = ["--load", "blast", "--tnt", "0.5", "--standoff", "2"];
+    let v = blast_json(dir.path(), "0.5", "2", &[]);
     let (peak, (cx, cy)) = stress_peak(&v);
-    let want = (DEFAULT_CRACK_SCALE * Material::GLASS.critical_crack_length(peak * 1e6))
+    let want = (DEFAULT_FIELD_CRACK_SCALE * Material::GLASS.critical_crack_length(peak * 1e6))
         .clamp(3.0 / 512.0, 0.5);
     let mut args = blast.to_vec();
     args.extend_from_slice(&["--grid", "512"]);
@@ -482,7 +483,7 @@ fn the_pattern_is_griffiths_from_the_stress_peak_unless_told_otherwise() {
     let plain = json_of(dir.path(), &["--crack-length", &a_c, "--origin", &origin]).1;
     let unsteered = blast_json(
         dir.path(),
-        "2",
+        "0.5",
         "2",
         &["--steering", "0", "--spacing", "uniform", "--arrest", "off"],
     );

@@ -388,3 +388,70 @@ fn a_render_failure_is_shown_in_the_3d_view() {
         "cleared"
     );
 }
+
+#[test]
+fn the_blast_load_shows_the_stress_field() {
+    // 1 g of TNT 30 m away: the pane holds (no growth to wait for).
+    let mut s = small_pattern();
+    s.pattern.load.tnt_kg = 0.001;
+    s.pattern.load.standoff = 30.0;
+    let mut h = harness(s);
+    wait_for(&mut h, "the first pattern", |a| {
+        a.fracture.pattern.is_some()
+    });
+    assert!(h.query_by_label_contains("the pane holds").is_none());
+    h.get_by_label("Load the pane with a blast")
+        .click_accesskit();
+    h.step();
+    assert!(h.state().settings.pattern.load.enabled);
+    wait_for(&mut h, "the loaded pane", |a| {
+        a.fracture
+            .pattern
+            .as_ref()
+            .is_some_and(|p| p.load.is_some())
+            && !a.fracture.busy()
+    });
+    h.step();
+    let p = h.state().fracture.pattern.clone().unwrap();
+    let load = p.load.as_ref().unwrap();
+    assert!(load.holds);
+    assert_eq!(p.fragments.len(), 1);
+    assert!(!load.overlay.ticks.is_empty());
+    // The label over the pane, the legend, and the overlay's checkbox (on by default).
+    let label = load.holds_label().unwrap();
+    assert!(
+        label.starts_with("the pane holds: peak σ1 ") && label.ends_with(" MPa < 45 MPa"),
+        "{label}"
+    );
+    // Over the pane, and in the status line.
+    assert_eq!(h.query_all_by_label(&label).count(), 2);
+    assert_eq!(h.state().status, label);
+    h.get_by_label_contains("dynamic load factor");
+    assert!(h.state().settings.stress_directions);
+    h.get_by_label("σ1 directions").click_accesskit();
+    h.step();
+    assert!(!h.state().settings.stress_directions);
+    // A larger charge closer in breaks the pane: cracks, and the arrested tips in the stats.
+    let id = h.state().fracture.pattern_id;
+    h.get_by_role_and_label(Role::Slider, "TNT mass (kg)")
+        .set_value_accesskit(1.0);
+    h.step();
+    h.get_by_role_and_label(Role::Slider, "Standoff (m)")
+        .set_value_accesskit(2.0);
+    h.step();
+    wait_for(&mut h, "the broken pane", |a| {
+        a.fracture.pattern_id > id
+            && !a.fracture.busy()
+            && a.fracture
+                .pattern
+                .as_ref()
+                .is_some_and(|p| p.settings.load.standoff == 2.0)
+    });
+    h.step();
+    let p = h.state().fracture.pattern.clone().unwrap();
+    assert!(!p.load.as_ref().unwrap().holds);
+    assert!(p.fragments.len() > 10, "{}", p.fragments.len());
+    assert!(h.query_by_label_contains("the pane holds").is_none());
+    h.get_by_label("Arrested tips");
+    assert!(h.query_all_by_label(&p.arrested.to_string()).count() >= 1);
+}

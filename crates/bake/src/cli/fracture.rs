@@ -31,7 +31,7 @@
 //!   (45 MPa): nothing is grown, the exit status is 0 and the files show the whole pane (the
 //!   JSON with no fragments and no cracks, the drawings the bare outline).
 //! - Otherwise it **breaks**: the pattern's crack length is the Griffith length at the peak σ1
-//!   times the coupling's crack scale ([`fracture::coupling::DEFAULT_CRACK_SCALE`]), clamped to
+//!   times the coupling's crack scale ([`fracture::coupling::DEFAULT_FIELD_CRACK_SCALE`]), clamped to
 //!   [3 grid cells, half the pane's shorter side] as
 //!   [`fracture::coupling::Pane::respond_to_charge`] has it, unless `--crack-length` is given;
 //!   the cracks start at the centre of the cell of the peak σ1 unless `--origin` is given.
@@ -69,26 +69,19 @@ use std::path::{Path, PathBuf};
 
 use clap::builder::ArgPredicate;
 use fracture::blast_core::curves::{Burst, Charge};
-use fracture::coupling::{CouplingParams, Material, Pane, pattern_crack_range};
+use fracture::coupling::{Material, Pane, pattern_crack_range};
 use fracture::stress::{BlastStressParams, StressGrid, blast_stress};
-
-/// Cells along the pane's longer side of the stress grid the crack tips steer in (nearest
-/// cell): 128 on a 1 m pane is under 8 mm a cell.
-const STEER_CELLS: usize = 128;
 use fracture::{ForkChoice, FractureParams, Outline, SteerParams};
 use glam::{DVec2, DVec3};
 
 use crate::error::BakeError;
 use crate::mesh_io::write_all_atomic;
+use crate::pattern::blast::{griffith_crack_length, steer_cells, steer_params, stress_cells};
 use crate::pattern::{Grown, LoadReport, PatternDrawing};
 
 /// The `--crack-length` value that asks for the Griffith length of the blast (its default with
 /// `--load`).
 const GRIFFITH: &str = "griffith";
-/// Stress cells along the pane's longer side with `--load`.
-const STRESS_CELLS_LONG: usize = 32;
-/// The fewest stress cells along the shorter side.
-const STRESS_CELLS_SHORT_MIN: usize = 8;
 /// The largest `--tnt`, kg.
 const MAX_TNT_KG: f64 = 1e6;
 /// The largest `--standoff` and `|X|`, `|Y|` of `--charge-at`, m.
@@ -253,20 +246,6 @@ fn point(arg: &str, text: &str, expected: &str) -> Result<DVec2, BakeError> {
     let y = number(arg, parts[1], |_| true, expected)
         .map_err(|_| BakeError::argument(arg, text, expected))?;
     Ok(DVec2::new(x, y))
-}
-
-/// Stress cells along the width and the height: [`STRESS_CELLS_LONG`] along the longer side,
-/// the same number per metre along the shorter (at least [`STRESS_CELLS_SHORT_MIN`]).
-fn stress_cells(width: f64, height: f64) -> (usize, usize) {
-    let long = STRESS_CELLS_LONG as f64;
-    let short = |s: f64, l: f64| {
-        ((long * s / l).round() as usize).clamp(STRESS_CELLS_SHORT_MIN, STRESS_CELLS_LONG)
-    };
-    if width >= height {
-        (STRESS_CELLS_LONG, short(height, width))
-    } else {
-        (short(width, height), STRESS_CELLS_LONG)
-    }
 }
 
 impl FractureArgs {
@@ -574,32 +553,28 @@ impl FractureArgs {
         }
         if !blast.crack_length_given {
             // Checked in `check`: the grid is fine enough for the range.
-            let (shortest, longest) =
-                pattern_crack_range(c.width, c.height, c.params.grid_resolution)
-                    .unwrap_or((0.0, f64::INFINITY));
-            let scale = CouplingParams::DEFAULT.crack_scale;
-            c.params.crack_length =
-                (scale * material.critical_crack_length(sigma)).clamp(shortest, longest);
+            if let Some(a_c) = griffith_crack_length(
+                &material,
+                sigma,
+                c.width,
+                c.height,
+                c.params.grid_resolution,
+            ) {
+                c.params.crack_length = a_c;
+            }
         }
         if !blast.origin_given {
             c.params.origins = vec![grid.centre(i, j)];
         }
-        // The tips steer in the field sampled on STEER_CELLS cells along the longer side.
-        let long = c.width.max(c.height);
-        let cells = |side: f64| ((STEER_CELLS as f64 * side / long).ceil() as usize).max(1);
-        let fine = stress
-            .field
-            .grid(cells(c.width), cells(c.height))
-            .map_err(|e| refused(&e))?;
-        let steer = SteerParams {
-            steering: blast.steering,
-            reference_stress: blast.local_spacing.then_some(sigma),
-            arrest_toughness: if blast.arrest {
-                material.fracture_toughness / material.geometry_factor
-            } else {
-                0.0
-            },
-        };
+        let (sx, sy) = steer_cells(c.width, c.height);
+        let fine = stress.field.grid(sx, sy).map_err(|e| refused(&e))?;
+        let steer = steer_params(
+            &material,
+            sigma,
+            blast.steering,
+            blast.local_spacing,
+            blast.arrest,
+        );
         self.grow_and_write(
             &c,
             &outline,

@@ -220,6 +220,13 @@ impl BakeArgs {
                 }
                 _ => line += ", holds (does not break)",
             }
+            if p.specks.0 > 0 {
+                line += &format!(
+                    " ({} under 1 mm², {:.2} g, left out as dust)",
+                    p.specks.0,
+                    p.specks.1 * 1e3
+                );
+            }
             writeln!(out, "{line}")?;
         }
         let moving = b.bodies.iter().filter(|x| !x.fixed).count();

@@ -91,8 +91,8 @@ use core::fmt;
 mod charge;
 
 pub use charge::{
-    ChargeResponse, CouplingError, CouplingParams, DEFAULT_CRACK_SCALE, PaneLoad, PatternSeed,
-    pane_load, pattern_crack_range,
+    ChargeResponse, CouplingError, CouplingParams, DEFAULT_CRACK_SCALE, DEFAULT_FIELD_CRACK_SCALE,
+    PaneLoad, PatternSeed, StressResponse, pane_load, pattern_crack_range,
 };
 
 /// Material constants in SI units.

@@ -50,6 +50,10 @@ pub enum PulseShape {
     Triangular,
 }
 
+/// The response to a blast is followed for at most this many natural periods after the front
+/// has crossed the pane ([`blast_stress`]).
+pub const QUASI_STATIC_PERIODS: f64 = 32.0;
+
 /// How [`blast_stress`] samples the pane. Plain data:
 /// `BlastStressParams { nx: 64, ny: 48, ..BlastStressParams::DEFAULT }`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -195,10 +199,16 @@ pub fn blast_stress(
         }
     }
     let first = arrival.iter().copied().fold(f64::INFINITY, f64::min);
+    let last = arrival.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mut end: f64 = 0.0;
     for (pulse, ta) in pulses.iter().zip(&arrival) {
         end = end.max(ta - first + pulse.end());
     }
+    // A load that lasts more than QUASI_STATIC_PERIODS periods after the front has crossed
+    // the pane is quasi-static: its peak comes within the first periods (a decaying load
+    // then only lowers the static part under a free vibration of constant amplitude), so the
+    // response is followed that long only, which bounds the work whatever the pulse.
+    end = end.min(last - first + QUASI_STATIC_PERIODS * sdof.period());
     let response = sdof.respond(end, |t0, t1| {
         let mut j = 0.0;
         for ((pulse, ta), w) in pulses.iter().zip(&arrival).zip(&weights) {
@@ -345,6 +355,41 @@ mod tests {
         let expect = 0.3762 * dlf * b.reflected_overpressure / (0.006 * 0.006);
         let got = r.field.principal(DVec2::new(0.6, 0.5)).sigma1;
         assert!((got / expect - 1.0).abs() < 0.01, "{got} vs {expect}");
+    }
+
+    /// The other limit: a 5 cm pane (T ≈ 0.2 ms) under a tonne 100 m away (a pulse of about
+    /// 50 ms, 250 periods) is loaded quasi-statically by a suddenly applied force, DLF → 2
+    /// (Biggs: a step load), and the response is followed for [`QUASI_STATIC_PERIODS`] only.
+    #[test]
+    fn a_small_stiff_pane_under_a_long_pulse_is_loaded_quasi_statically() {
+        let pane = Pane {
+            width: 0.05,
+            height: 0.05,
+            thickness: 0.006,
+            material: Material::GLASS,
+        };
+        let charge = Charge::new(DVec3::new(0.025, 0.025, 100.0), 1000.0, Burst::FreeAir).unwrap();
+        let params = BlastStressParams {
+            nx: 8,
+            ny: 8,
+            ..BlastStressParams::DEFAULT
+        };
+        let r = blast_stress(&pane, &charge, &params).unwrap();
+        let t = r.sdof.period();
+        let b = charge.parameters_at(100.0).unwrap();
+        assert!(
+            b.positive_duration > 200.0 * t,
+            "{} s against T {t} s",
+            b.positive_duration
+        );
+        let dlf = r.dynamic_load_factor;
+        assert!(dlf > 1.95 && dlf <= 2.0 + 1e-9, "DLF {dlf}");
+        let steps = QUASI_STATIC_PERIODS * 512.0;
+        assert!(
+            r.response.steps as f64 <= steps + 1.0,
+            "{} steps",
+            r.response.steps
+        );
     }
 
     #[test]

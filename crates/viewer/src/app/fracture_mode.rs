@@ -1,11 +1,21 @@
 //! Fracture mode: grow a crack pattern in a pane, watch it grow round by round, tune it.
+//!
+//! With the blast load on ([`super::pattern::BlastLoadSettings`]) the pane view also shows the
+//! pane's stress field: the **σ1 directions** overlay, a short tick through each point of a
+//! coarse regular grid (about 20 along the longer side) along the direction of the largest
+//! principal stress σ1 there, its length in proportion to σ1 over the largest σ1 of the ticks
+//! and its colour σ1 on a blue (low) – amber – red (high) ramp; cracks run across the ticks.
+//! A legend in the pane's upper right corner gives the peak σ1 in MPa and the pane's dynamic
+//! load factor, with the ramp from 0 to the largest σ1 of the ticks; a small cross marks the
+//! point the charge faces. When the pane holds (its peak σ1 stays below the glass's breaking
+//! stress) the view is the whole pane with the label "the pane holds: peak σ1 … MPa < 45 MPa".
 
 use std::sync::Arc;
 
 use eframe::egui::{self, Color32, Pos2, Rect, Sense, Stroke, Vec2};
 use glam::DVec2;
 
-use super::pattern::{PatternSettings, PatternView};
+use super::pattern::{LoadView, PatternSettings, PatternView, sigma_ramp};
 use super::worker::Worker;
 
 /// Playback of the growth: display time in rounds (continuous).
@@ -91,12 +101,15 @@ impl FractureMode {
                 if finished {
                     self.playback.t = p.end_time();
                 }
-                let msg = format!(
-                    "grew {} fragments, {} crack edges in {:.1} ms",
-                    p.fragments.len(),
-                    p.cracks.len(),
-                    p.growth_time.as_secs_f64() * 1e3
-                );
+                let msg = match p.load.as_ref().and_then(LoadView::holds_label) {
+                    Some(holds) => holds,
+                    None => format!(
+                        "grew {} fragments, {} crack edges in {:.1} ms",
+                        p.fragments.len(),
+                        p.cracks.len(),
+                        p.growth_time.as_secs_f64() * 1e3
+                    ),
+                };
                 self.pattern = Some(Arc::new(p));
                 self.pattern_id = id;
                 self.error = None;
@@ -157,7 +170,13 @@ impl FractureMode {
     }
 
     /// Draws the pane and handles clicks; returns an origin (pane metres) if one was clicked.
-    pub fn pane_ui(&mut self, ui: &mut egui::Ui, settings: &PatternSettings) -> Option<[f64; 2]> {
+    /// `directions` shows the σ1-directions overlay of a loaded pane.
+    pub fn pane_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        settings: &PatternSettings,
+        directions: bool,
+    ) -> Option<[f64; 2]> {
         let avail = ui.available_size();
         let (response, painter) = ui.allocate_painter(avail, Sense::click());
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Crack pane"));
@@ -205,6 +224,18 @@ impl FractureMode {
                 })
                 .collect();
             painter.extend(shapes);
+            if let Some(load) = &p.load {
+                if directions {
+                    painter.extend(stress_ticks(load, to_screen));
+                }
+                let c = to_screen(load.charge_at);
+                if pane.expand(4.0).contains(c) {
+                    let stroke = Stroke::new(1.5, Color32::from_rgb(120, 20, 90));
+                    for d in [Vec2::new(5.0, 5.0), Vec2::new(5.0, -5.0)] {
+                        painter.line_segment([c - d, c + d], stroke);
+                    }
+                }
+            }
         }
         painter.rect_stroke(
             pane,
@@ -212,7 +243,14 @@ impl FractureMode {
             Stroke::new(2.0, Color32::from_gray(90)),
             egui::StrokeKind::Outside,
         );
-        let origins: Vec<DVec2> = if settings.origins.is_empty() {
+        let blast_origins = settings.load.enabled && settings.load.crack_length_from_blast;
+        let origins: Vec<DVec2> = if blast_origins {
+            // The blast decides the origin: the pattern's own (none when the pane holds).
+            self.pattern
+                .as_ref()
+                .map(|p| p.origins.clone())
+                .unwrap_or_default()
+        } else if settings.origins.is_empty() {
             vec![DVec2::new(w * 0.5, h * 0.5)]
         } else {
             settings
@@ -227,6 +265,9 @@ impl FractureMode {
                 5.0,
                 Stroke::new(2.0, Color32::from_rgb(220, 60, 40)),
             );
+        }
+        if let Some(load) = self.pattern.as_ref().and_then(|p| p.load.as_ref()) {
+            load_labels(ui, pane, load, directions);
         }
         if let Some(e) = &self.error {
             painter.text(
@@ -258,5 +299,111 @@ impl FractureMode {
         // Strictly inside, as the fracture crate requires.
         let eps = 1e-6 * w.max(h);
         Some([x.clamp(eps, w - eps), y.clamp(eps, h - eps)])
+    }
+}
+
+/// The σ1-directions ticks of `load`, in screen space through `to_screen`.
+fn stress_ticks(load: &LoadView, to_screen: impl Fn(DVec2) -> Pos2) -> Vec<egui::Shape> {
+    let overlay = &load.overlay;
+    overlay
+        .ticks
+        .iter()
+        .filter(|t| t.length > 0.0)
+        .map(|t| {
+            let [r, g, b] = sigma_ramp(t.sigma1 / overlay.max_sigma1);
+            let [a, b_end] = t.ends();
+            egui::Shape::line_segment(
+                [to_screen(a), to_screen(b_end)],
+                Stroke::new(1.8, Color32::from_rgba_unmultiplied(r, g, b, 230)),
+            )
+        })
+        .collect()
+}
+
+/// The loaded pane's labels over `pane`: the legend (upper right) and, when it holds, the
+/// label saying so (centre). Widgets, so that assistive technology (and tests) read them.
+fn load_labels(ui: &mut egui::Ui, pane: Rect, load: &LoadView, directions: bool) {
+    let ink = Color32::from_gray(30);
+    let backdrop = Color32::from_rgba_unmultiplied(255, 255, 255, 225);
+    let legend = Rect::from_min_max(
+        pane.left_top() + Vec2::new(6.0, 6.0),
+        pane.right_top() + Vec2::new(-6.0, 120.0),
+    );
+    ui.scope_builder(
+        egui::UiBuilder::new()
+            .max_rect(legend)
+            .layout(egui::Layout::top_down(egui::Align::Max)),
+        |ui| {
+            egui::Frame::new()
+                .fill(backdrop)
+                .inner_margin(6.0)
+                .corner_radius(4.0)
+                .show(ui, |ui| {
+                    ui.add(
+                        egui::Label::new(egui::RichText::new(load.legend()).color(ink).small())
+                            .selectable(false),
+                    );
+                    if directions {
+                        // The ramp: "σ1: 0", the colours, the largest σ1 of the ticks.
+                        let (row, _) =
+                            ui.allocate_exact_size(Vec2::new(210.0, 12.0), Sense::hover());
+                        let font = egui::FontId::proportional(10.0);
+                        let painter = ui.painter();
+                        painter.text(
+                            row.left_center(),
+                            egui::Align2::LEFT_CENTER,
+                            "σ1: 0",
+                            font.clone(),
+                            ink,
+                        );
+                        painter.text(
+                            row.right_center(),
+                            egui::Align2::RIGHT_CENTER,
+                            format!("{:.1} MPa", load.overlay.max_sigma1 * 1e-6),
+                            font,
+                            ink,
+                        );
+                        let bar = Rect::from_min_max(
+                            Pos2::new(row.left() + 34.0, row.top() + 2.0),
+                            Pos2::new(row.right() - 70.0, row.bottom() - 2.0),
+                        );
+                        let n = 24;
+                        for k in 0..n {
+                            let u0 = k as f32 / n as f32;
+                            let u1 = (k + 1) as f32 / n as f32;
+                            let [r, g, b] = sigma_ramp(f64::from(0.5 * (u0 + u1)));
+                            let cell = Rect::from_min_max(
+                                Pos2::new(bar.left() + u0 * bar.width(), bar.top()),
+                                Pos2::new(bar.left() + u1 * bar.width(), bar.bottom()),
+                            );
+                            painter.rect_filled(cell, 0.0, Color32::from_rgb(r, g, b));
+                        }
+                    }
+                });
+        },
+    );
+    if let Some(text) = load.holds_label() {
+        let centre = Rect::from_center_size(pane.center(), Vec2::new(pane.width(), 40.0));
+        ui.scope_builder(
+            egui::UiBuilder::new()
+                .max_rect(centre)
+                .layout(egui::Layout::top_down(egui::Align::Center)),
+            |ui| {
+                egui::Frame::new()
+                    .fill(backdrop)
+                    .inner_margin(8.0)
+                    .corner_radius(4.0)
+                    .show(ui, |ui| {
+                        ui.add(
+                            egui::Label::new(
+                                egui::RichText::new(text)
+                                    .color(Color32::from_rgb(20, 90, 40))
+                                    .size(16.0),
+                            )
+                            .selectable(false),
+                        );
+                    });
+            },
+        );
     }
 }

@@ -52,6 +52,8 @@ pub struct Settings {
     pub growth_speed: f64,
     /// The Blast mode's choices.
     pub blast: BlastSettings,
+    /// Fracture mode: draw the σ1-directions overlay of a loaded pane.
+    pub stress_directions: bool,
 }
 
 impl Default for Settings {
@@ -61,6 +63,7 @@ impl Default for Settings {
             pattern: PatternSettings::default(),
             growth_speed: 30.0,
             blast: BlastSettings::default(),
+            stress_directions: true,
         }
     }
 }
@@ -221,7 +224,11 @@ impl ViewerApp {
                 egui::ScrollArea::vertical().show(ui, |ui| self.fracture_controls(ui));
             });
         egui::CentralPanel::default().show(ui, |ui| {
-            if let Some(origin) = self.fracture.pane_ui(ui, &self.settings.pattern) {
+            let directions = self.settings.stress_directions;
+            if let Some(origin) = self
+                .fracture
+                .pane_ui(ui, &self.settings.pattern, directions)
+            {
                 self.settings.pattern.origins.push(origin);
                 self.status = format!(
                     "origin {} at ({:.3}, {:.3}) m",
@@ -247,7 +254,10 @@ impl ViewerApp {
         ui.add(
             egui::Slider::new(&mut s.wiggle_angle_deg, 0.0..=180.0).text("Max wiggle angle (°)"),
         );
-        ui.add(
+        // With the load on, a_c may come from the blast.
+        let blast_ac = s.load.enabled && s.load.crack_length_from_blast;
+        ui.add_enabled(
+            !blast_ac,
             egui::Slider::new(&mut s.crack_length, 0.002..=0.2)
                 .logarithmic(true)
                 .text("Crack length a_c (m)"),
@@ -346,6 +356,11 @@ impl ViewerApp {
                         ui.label("edge cap reached");
                         ui.end_row();
                     }
+                    if p.load.is_some() {
+                        ui.label("Arrested tips");
+                        ui.label(p.arrested.to_string());
+                        ui.end_row();
+                    }
                 });
         }
         ui.separator();
@@ -359,6 +374,89 @@ impl ViewerApp {
                     }
                 }
             }
+        });
+        self.load_controls(ui);
+    }
+
+    /// The blast load's controls (after the others, so that an unloaded pane's panel looks as
+    /// it did before there was a load).
+    fn load_controls(&mut self, ui: &mut egui::Ui) {
+        let l = &mut self.settings.pattern.load;
+        ui.heading("Blast load");
+        ui.checkbox(&mut l.enabled, "Load the pane with a blast")
+            .on_hover_text(
+                "A free-air TNT charge in front of an annealed glass pane, simply supported on \
+                 its edges: the pane breaks where its peak bending stress σ1 reaches 45 MPa",
+            );
+        if !l.enabled {
+            return;
+        }
+        ui.add(
+            egui::Slider::new(&mut l.tnt_kg, 0.001..=100.0)
+                .logarithmic(true)
+                .text("TNT mass (kg)"),
+        );
+        ui.add(
+            egui::Slider::new(&mut l.standoff, 0.1..=50.0)
+                .logarithmic(true)
+                .text("Standoff (m)"),
+        );
+        ui.add(
+            egui::Slider::new(&mut l.thickness, 0.002..=0.03)
+                .logarithmic(true)
+                .text("Pane thickness (m)"),
+        );
+        ui.add(egui::Slider::new(&mut l.charge_offset[0], -5.0..=5.0).text("Charge offset x (m)"));
+        ui.add(egui::Slider::new(&mut l.charge_offset[1], -5.0..=5.0).text("Charge offset y (m)"));
+        ui.add(egui::Slider::new(&mut l.steering, 0.0..=1.0).text("Steering"))
+            .on_hover_text("How far each crack turns to run across the local σ1 (0: not at all)");
+        ui.checkbox(&mut l.local_spacing, "Local fork spacing")
+            .on_hover_text(
+                "Fork once a branch has run a_c·(σ1_peak/σ1)²: smaller fragments where the \
+                 stress is higher (off: every a_c)",
+            );
+        ui.checkbox(&mut l.arrest, "Crack arrest").on_hover_text(
+            "Stop a tip where its running crack's stress intensity falls below the glass's \
+             toughness",
+        );
+        ui.checkbox(
+            &mut l.crack_length_from_blast,
+            "a_c and origin from the blast",
+        )
+        .on_hover_text(
+            "a_c: the Griffith length at the peak σ1, scaled; the origin: the peak σ1 \
+                 (off: the a_c slider and the clicked origins)",
+        );
+        ui.checkbox(&mut self.settings.stress_directions, "σ1 directions")
+            .on_hover_text(
+                "Ticks along σ1 (cracks run across them), longer and redder where σ1 is larger",
+            );
+        let Some(p) = &self.fracture.pattern else {
+            return;
+        };
+        let Some(load) = &p.load else { return };
+        egui::Grid::new("load stats").num_columns(2).show(ui, |ui| {
+            ui.label("Pane");
+            ui.label(if load.holds { "holds" } else { "breaks" });
+            ui.end_row();
+            ui.label("Peak σ1");
+            ui.label(format!(
+                "{:.1} MPa (breaks at {:.0})",
+                load.peak_sigma1 * 1e-6,
+                load.breaking_stress * 1e-6
+            ));
+            ui.end_row();
+            ui.label("Dynamic load factor");
+            ui.label(format!("{:.2}", load.dynamic_load_factor));
+            ui.end_row();
+            if !load.holds {
+                ui.label("a_c");
+                ui.label(format!("{:.4} m", p.crack_length));
+                ui.end_row();
+            }
+            ui.label("Stress time");
+            ui.label(format!("{:.1} ms", load.stress_time.as_secs_f64() * 1e3));
+            ui.end_row();
         });
     }
 

@@ -3,11 +3,92 @@
 //!
 //! This is the only place the app calls the fracture crate's growth; the UI draws a
 //! [`PatternView`] and never touches the crate's types.
+//!
+//! # A blast load
+//!
+//! With [`BlastLoadSettings::enabled`] the pane is a sheet of annealed glass
+//! ([`Material::GLASS`]), simply supported on its four edges, loaded by a free-air burst of TNT
+//! in front of it, as `bake fracture --load blast` has it:
+//!
+//! - its bending-stress field is [`blast_stress`] on a grid of 32 cells along the longer side
+//!   (the same number per metre along the shorter, at least 8);
+//! - the pane **holds** when the peak σ1 of that grid stays below the glass's breaking stress
+//!   (45 MPa): the view is the whole pane, one fragment and no cracks, and says so
+//!   ([`LoadView::holds_label`]);
+//! - otherwise it **breaks**: with [`BlastLoadSettings::crack_length_from_blast`] the crack
+//!   length is the Griffith length at the peak σ1 times the stress field's crack scale,
+//!   clamped to [3 grid cells, half the shorter side]
+//!   ([`bake::pattern::blast::griffith_crack_length`]), and the cracks start at the cell of the
+//!   peak σ1 (without it, the a_c slider and the clicked origins); the tips grow steered in
+//!   the field sampled on 128 cells along the longer side
+//!   ([`bake::pattern::Grown::new_steered`]), with the local crack length a_c·(σ1_peak/σ1)²
+//!   and crack arrest below the glass's toughness when those are on.
+//!
+//! The view carries the field's **σ1 directions** for the overlay ([`StressOverlay`]), sampled
+//! on the growth thread: a tick on a regular grid of about 20 cells along the longer side,
+//! through each cell's centre along the direction of σ1 there (cracks run across it), its
+//! length in proportion to σ1 over the largest σ1 of the ticks (none where σ1 is a
+//! compression), its colour σ1 on a blue–amber–red ramp ([`sigma_ramp`]).
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
+use bake::pattern::blast::{griffith_crack_length, steer_cells, steer_params, stress_cells};
+use bake::pattern::{Grown, LoadReport, PatternDrawing};
+use blast_core::curves::{Burst, Charge};
+use fracture::coupling::{Material, Pane};
+use fracture::stress::{BlastStress, BlastStressParams, StressGrid, blast_stress};
 use fracture::{ForkChoice, FractureParams, Outline};
-use glam::DVec2;
+use glam::{DVec2, DVec3};
+
+/// Ticks along the longer side of the σ1-directions overlay.
+pub const TICK_CELLS: usize = 20;
+/// A full-length tick (at the largest σ1) over the overlay's cell, along its shorter side.
+const TICK_FILL: f64 = 0.8;
+
+/// A blast load on the pane: a free-air TNT charge in front of it. Persisted with the settings;
+/// off by default.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct BlastLoadSettings {
+    /// Load the pane (otherwise the pattern grows as the sliders say, unloaded).
+    pub enabled: bool,
+    /// TNT mass, kg.
+    pub tnt_kg: f64,
+    /// Distance of the charge from the pane's face, m.
+    pub standoff: f64,
+    /// Pane thickness, m.
+    pub thickness: f64,
+    /// Where the charge faces the pane, m from the pane's centre (it may face a point outside
+    /// the pane, a charge off to the side).
+    pub charge_offset: [f64; 2],
+    /// How far each crack extension turns towards the direction across the local σ1, 0 to 1.
+    pub steering: f64,
+    /// Fork once a branch has run the local crack length a_c·(σ1_peak/σ1)² (smaller fragments
+    /// where the stress is higher), rather than every a_c.
+    pub local_spacing: bool,
+    /// Stop a tip where its running crack's stress intensity falls below the glass's
+    /// toughness (K_IC / Y).
+    pub arrest: bool,
+    /// Take a_c (the Griffith length at the peak σ1, scaled) and the origin (the peak σ1) from
+    /// the blast; off, the a_c slider and the clicked origins.
+    pub crack_length_from_blast: bool,
+}
+
+impl Default for BlastLoadSettings {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            tnt_kg: 1.0,
+            standoff: 2.0,
+            thickness: 0.006,
+            charge_offset: [0.0, 0.0],
+            steering: 1.0,
+            local_spacing: true,
+            arrest: true,
+            crack_length_from_blast: true,
+        }
+    }
+}
 
 /// The Fracture mode's parameters, as sliders set them. Persisted with the settings.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -36,6 +117,8 @@ pub struct PatternSettings {
     pub random_fork: bool,
     /// Crack origins in pane coordinates, m; empty = the pane's centre.
     pub origins: Vec<[f64; 2]>,
+    /// The blast load (off by default).
+    pub load: BlastLoadSettings,
 }
 
 impl Default for PatternSettings {
@@ -53,12 +136,14 @@ impl Default for PatternSettings {
             seed: d.seed,
             random_fork: false,
             origins: Vec::new(),
+            load: BlastLoadSettings::default(),
         }
     }
 }
 
 impl PatternSettings {
-    /// The fracture crate's parameters for these settings.
+    /// The fracture crate's parameters for these settings (the unloaded pattern's: with the
+    /// load on, a_c and the origin may come from the blast instead).
     pub fn params(&self) -> FractureParams {
         FractureParams {
             crack_length: self.crack_length,
@@ -82,6 +167,12 @@ impl PatternSettings {
             max_edges: 400_000,
             ..FractureParams::DEFAULT
         }
+    }
+
+    /// The point of the pane the charge faces, m from its lower-left corner.
+    pub fn charge_at(&self) -> DVec2 {
+        let [dx, dy] = self.load.charge_offset;
+        DVec2::new(0.5 * self.width + dx, 0.5 * self.height + dy)
     }
 }
 
@@ -109,6 +200,135 @@ pub struct FragmentView {
     pub area: f64,
 }
 
+/// One tick of the σ1-directions overlay.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StressTick {
+    /// Its centre (a cell centre of the overlay's grid), m.
+    pub at: DVec2,
+    /// The direction of σ1 there, degrees counter-clockwise from +x, in `(−90, 90]`.
+    pub angle_deg: f64,
+    /// σ1 there, Pa.
+    pub sigma1: f64,
+    /// The tick's length, m: [`StressOverlay::full_length`] times σ1 over
+    /// [`StressOverlay::max_sigma1`] (0 where σ1 is not a tension).
+    pub length: f64,
+}
+
+impl StressTick {
+    /// The tick's ends, m.
+    pub fn ends(&self) -> [DVec2; 2] {
+        let a = self.angle_deg.to_radians();
+        let half = 0.5 * self.length * DVec2::new(a.cos(), a.sin());
+        [self.at - half, self.at + half]
+    }
+}
+
+/// The σ1 directions of a loaded pane's stress field on a coarse regular grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StressOverlay {
+    /// The ticks, row by row from the bottom.
+    pub ticks: Vec<StressTick>,
+    /// The largest σ1 of the ticks, Pa (the full-length tick's).
+    pub max_sigma1: f64,
+    /// The length of a tick at [`Self::max_sigma1`], m.
+    pub full_length: f64,
+}
+
+impl StressOverlay {
+    /// The overlay of `grid`: one tick per cell.
+    fn of(grid: &StressGrid) -> Self {
+        let max_sigma1 = grid.sigma1.iter().copied().fold(0.0, f64::max);
+        let full_length = TICK_FILL * grid.dx.min(grid.dy);
+        let mut ticks = Vec::with_capacity(grid.nx * grid.ny);
+        for j in 0..grid.ny {
+            for i in 0..grid.nx {
+                let Some(p) = grid.get(i, j) else { continue };
+                let fraction = if max_sigma1 > 0.0 {
+                    (p.sigma1 / max_sigma1).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                ticks.push(StressTick {
+                    at: grid.centre(i, j),
+                    angle_deg: p.angle_deg,
+                    sigma1: p.sigma1,
+                    length: full_length * fraction,
+                });
+            }
+        }
+        Self {
+            ticks,
+            max_sigma1,
+            full_length,
+        }
+    }
+}
+
+/// The colour ramp of the overlay: `t` = σ1 / max σ1 in `[0, 1]` from blue through amber to
+/// red, as 8-bit sRGB.
+pub fn sigma_ramp(t: f64) -> [u8; 3] {
+    const STOPS: [[f64; 3]; 3] = [
+        [40.0, 90.0, 210.0],
+        [235.0, 160.0, 20.0],
+        [200.0, 30.0, 30.0],
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (a, b, u) = if t < 0.5 {
+        (STOPS[0], STOPS[1], 2.0 * t)
+    } else {
+        (STOPS[1], STOPS[2], 2.0 * t - 1.0)
+    };
+    let c = |k: usize| (a[k] + (b[k] - a[k]) * u).round() as u8;
+    [c(0), c(1), c(2)]
+}
+
+/// What a blast load did to the pane.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadView {
+    /// Whether the pane held (then the view is the whole pane, with no cracks).
+    pub holds: bool,
+    /// The peak σ1 of the stress grid, Pa.
+    pub peak_sigma1: f64,
+    /// Where it is (the centre of its cell), m.
+    pub peak_at: DVec2,
+    /// The glass's breaking stress, Pa.
+    pub breaking_stress: f64,
+    /// The pane's dynamic load factor (peak deflection over the static one).
+    pub dynamic_load_factor: f64,
+    /// The point of the pane the charge faces, m.
+    pub charge_at: DVec2,
+    /// The σ1 directions.
+    pub overlay: StressOverlay,
+    /// Wall time of the stress field and its samplings.
+    pub stress_time: Duration,
+}
+
+impl LoadView {
+    /// "the pane holds: peak σ1 X MPa < 45 MPa", or `None` when it breaks.
+    pub fn holds_label(&self) -> Option<String> {
+        self.holds.then(|| {
+            format!(
+                "the pane holds: peak σ1 {:.1} MPa < {:.0} MPa",
+                self.peak_sigma1 * 1e-6,
+                self.breaking_stress * 1e-6
+            )
+        })
+    }
+
+    /// The legend: the peak σ1 and the dynamic load factor.
+    pub fn legend(&self) -> String {
+        format!(
+            "peak σ1 {:.1} MPa, dynamic load factor {:.2}",
+            self.peak_sigma1 * 1e-6,
+            self.dynamic_load_factor
+        )
+    }
+}
+
 /// A grown pattern.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PatternView {
@@ -126,21 +346,214 @@ pub struct PatternView {
     pub capped: bool,
     /// Wall time of growth plus fragment extraction.
     pub growth_time: Duration,
+    /// The crack length it grew with, m (the slider's, or the blast's).
+    pub crack_length: f64,
+    /// The origins it grew from, m (none when a loaded pane holds).
+    pub origins: Vec<DVec2>,
+    /// Tips stopped by crack arrest.
+    pub arrested: usize,
+    /// The blast load, when it is on.
+    pub load: Option<LoadView>,
+}
+
+/// A loaded pane's stress, evaluated.
+struct Loaded {
+    stress: BlastStress,
+    peak: f64,
+    peak_at: DVec2,
+    holds: bool,
+    charge_at: DVec2,
+    started: Instant,
+}
+
+/// What growing the settings gives.
+struct Growth {
+    outline: Outline,
+    params: FractureParams,
+    /// `None` when a loaded pane holds.
+    grown: Option<Grown>,
+    load: Option<Loaded>,
+}
+
+/// Cells along the width and the height with `long` along the longer side (at least one).
+fn cells_along(width: f64, height: f64, long: usize) -> (usize, usize) {
+    let l = width.max(height);
+    let cells = |side: f64| ((long as f64 * side / l).ceil() as usize).max(1);
+    (cells(width), cells(height))
+}
+
+/// The stress field of the settings' blast on their pane, and its peak σ1; `None` without the
+/// load.
+fn load_stress(s: &PatternSettings) -> Result<Option<Loaded>, String> {
+    let l = &s.load;
+    if !l.enabled {
+        return Ok(None);
+    }
+    let started = Instant::now();
+    let refused = |e: &dyn std::fmt::Display| format!("blast load: {e}");
+    if !(l.thickness.is_finite() && l.thickness > 0.0) {
+        return Err(refused(&format!(
+            "pane thickness {} m: expected a finite thickness > 0",
+            l.thickness
+        )));
+    }
+    let pane = Pane {
+        width: s.width,
+        height: s.height,
+        thickness: l.thickness,
+        material: Material::GLASS,
+    };
+    let charge_at = s.charge_at();
+    let charge = Charge::new(
+        DVec3::new(charge_at.x, charge_at.y, l.standoff),
+        l.tnt_kg,
+        Burst::FreeAir,
+    )
+    .map_err(|e| refused(&e))?;
+    let (nx, ny) = stress_cells(s.width, s.height);
+    let params = BlastStressParams {
+        nx,
+        ny,
+        ..BlastStressParams::DEFAULT
+    };
+    let stress = blast_stress(&pane, &charge, &params).map_err(|e| refused(&e))?;
+    let grid = &stress.grid;
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    let Some((peak, i, j)) = grid
+        .max_sigma1()
+        .filter(|_| finite(&grid.sigma1) && finite(&grid.sigma2) && finite(&grid.angle_deg))
+    else {
+        return Err(refused(&"the stress model gave a non-finite stress"));
+    };
+    Ok(Some(Loaded {
+        peak,
+        peak_at: grid.centre(i, j),
+        holds: peak < pane.material.breaking_stress,
+        charge_at,
+        stress,
+        started,
+    }))
+}
+
+/// Grows the pattern of `s`, loaded or not: the one path of the view and the export.
+fn grow_settings(s: &PatternSettings) -> Result<Growth, String> {
+    let outline =
+        Outline::rectangle(s.width, s.height).map_err(|e| format!("pane outline: {e}"))?;
+    let mut params = s.params();
+    let Some(load) = load_stress(s)? else {
+        // The bake's one grow → fragments → triangles path: a fragment that cannot be
+        // triangulated is an error naming it, never a wrong fill.
+        let grown = Grown::new(&outline, &params).map_err(|e| e.to_string())?;
+        return Ok(Growth {
+            outline,
+            params,
+            grown: Some(grown),
+            load: None,
+        });
+    };
+    if load.holds {
+        return Ok(Growth {
+            outline,
+            params,
+            grown: None,
+            load: Some(load),
+        });
+    }
+    let material = Material::GLASS;
+    if s.load.crack_length_from_blast {
+        params.crack_length =
+            griffith_crack_length(&material, load.peak, s.width, s.height, s.grid_resolution)
+                .ok_or_else(|| {
+                    format!(
+                        "grid resolution {}: a crack length from the blast needs at least 6 × \
+                         the pane's aspect ratio (longer / shorter side) cells",
+                        s.grid_resolution
+                    )
+                })?;
+        params.origins = vec![load.peak_at];
+    }
+    let (nx, ny) = steer_cells(s.width, s.height);
+    let fine = load
+        .stress
+        .field
+        .grid(nx, ny)
+        .map_err(|e| format!("blast load: {e}"))?;
+    let steer = steer_params(
+        &material,
+        load.peak,
+        s.load.steering,
+        s.load.local_spacing,
+        s.load.arrest,
+    );
+    let grown = Grown::new_steered(&outline, &params, &fine, &steer).map_err(|e| e.to_string())?;
+    Ok(Growth {
+        outline,
+        params,
+        grown: Some(grown),
+        load: Some(load),
+    })
 }
 
 impl PatternView {
-    /// Grows the pattern of `settings`.
+    /// Grows the pattern of `settings`; with the load on, evaluates the blast's stress field
+    /// first, and samples the σ1-directions overlay.
     ///
     /// # Errors
     /// A readable message naming the bad parameter (the fracture crate's error text).
     pub fn grow(settings: &PatternSettings) -> Result<Self, String> {
-        let outline = Outline::rectangle(settings.width, settings.height)
-            .map_err(|e| format!("pane outline: {e}"))?;
-        // The bake's one grow → fragments → triangles path: a fragment that cannot be
-        // triangulated is an error naming it, never a wrong fill.
-        let grown =
-            bake::pattern::Grown::new(&outline, &settings.params()).map_err(|e| e.to_string())?;
-        let bake::pattern::Grown {
+        let Growth {
+            outline,
+            params,
+            grown,
+            load,
+        } = grow_settings(settings)?;
+        let load = match load {
+            None => None,
+            Some(l) => {
+                let (nx, ny) = cells_along(settings.width, settings.height, TICK_CELLS);
+                let ticks = l
+                    .stress
+                    .field
+                    .grid(nx, ny)
+                    .map_err(|e| format!("blast load: {e}"))?;
+                Some(LoadView {
+                    holds: l.holds,
+                    peak_sigma1: l.peak,
+                    peak_at: l.peak_at,
+                    breaking_stress: Material::GLASS.breaking_stress,
+                    dynamic_load_factor: l.stress.dynamic_load_factor,
+                    charge_at: l.charge_at,
+                    overlay: StressOverlay::of(&ticks),
+                    stress_time: l.started.elapsed(),
+                })
+            }
+        };
+        let outline_points = outline.points().to_vec();
+        let Some(grown) = grown else {
+            // A pane that holds: one whole fragment, no cracks.
+            let triangles = fracture::triangulate::triangulate(&outline_points)
+                .map_err(|e| format!("pane outline: {e}"))?;
+            let whole = FragmentView {
+                polygon: outline_points.clone(),
+                triangles,
+                round: 0,
+                area: settings.width * settings.height,
+            };
+            return Ok(Self {
+                settings: settings.clone(),
+                outline: outline_points,
+                cracks: Vec::new(),
+                fragments: vec![whole],
+                rounds: 0,
+                capped: false,
+                growth_time: Duration::ZERO,
+                crack_length: params.crack_length,
+                origins: Vec::new(),
+                arrested: 0,
+                load,
+            });
+        };
+        let Grown {
             pattern,
             fragments,
             triangles,
@@ -166,21 +579,30 @@ impl PatternView {
                 area: f.area,
             })
             .collect();
+        let origins = if params.origins.is_empty() {
+            vec![DVec2::new(0.5 * settings.width, 0.5 * settings.height)]
+        } else {
+            params.origins.clone()
+        };
         Ok(Self {
             settings: settings.clone(),
-            outline: outline.points().to_vec(),
+            outline: outline_points,
             cracks,
             fragments,
             rounds: stats.rounds,
             capped: stats.capped,
             growth_time,
+            crack_length: params.crack_length,
+            origins,
+            arrested: stats.arrested,
+            load,
         })
     }
 
     /// How much of a crack is visible at display time `t` (rounds, continuous): cracks grow
     /// a_c per round from the round they were born in.
     pub fn crack_end_at(&self, c: &CrackSeg, t: f64) -> Option<DVec2> {
-        let grown = (t - f64::from(c.born)) * self.settings.crack_length;
+        let grown = (t - f64::from(c.born)) * self.crack_length;
         if grown <= 0.0 {
             return None;
         }
@@ -243,9 +665,11 @@ impl ExportFormat {
     }
 }
 
-/// Grows the pattern of `settings` (every origin) and writes it as `format` to `path`
-/// atomically with the bake crate's writers, creating the directory first. The bytes are those
-/// `bake fracture` writes for the same parameters.
+/// Grows the pattern of `settings` (every origin; with the load on, steered in the blast's
+/// field, or the whole pane when it holds) and writes it as `format` to `path` atomically with
+/// the bake crate's writers, creating the directory first. The bytes are those
+/// `bake fracture` writes for the same parameters (with the load on, those of
+/// `bake fracture --load blast`: the JSON with `holds`, `arrested` and the `stress` grid).
 ///
 /// # Errors
 /// A one-line message: a bad parameter, a triangulation failure, a file that cannot be
@@ -259,15 +683,23 @@ pub fn export(
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("{}: cannot create the directory: {e}", dir.display()))?;
     }
-    let outline = Outline::rectangle(settings.width, settings.height)
-        .map_err(|e| format!("pane outline: {e}"))?;
-    let grown =
-        bake::pattern::Grown::new(&outline, &settings.params()).map_err(|e| e.to_string())?;
-    let drawing = grown.drawing();
+    let growth = grow_settings(settings)?;
+    let drawing = match &growth.grown {
+        Some(grown) => grown.drawing(),
+        None => PatternDrawing::whole(&growth.outline),
+    };
+    let report = growth.load.as_ref().map(|l| LoadReport {
+        holds: l.holds,
+        stress: &l.stress.grid,
+    });
     let bytes = match format {
         ExportFormat::Png => drawing.png().map_err(|e| e.to_string())?,
         ExportFormat::Svg => drawing.svg().into_bytes(),
-        ExportFormat::Json => drawing.json().into_bytes(),
+        ExportFormat::Json => match &report {
+            None => drawing.json(),
+            Some(r) => drawing.json_with_load(r),
+        }
+        .into_bytes(),
     };
     bake::mesh_io::write_atomic(path, &bytes).map_err(|e| e.to_string())
 }
@@ -275,6 +707,7 @@ pub fn export(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fracture::stress::StressField;
 
     #[test]
     fn a_default_pattern_grows_into_fragments() {
@@ -350,5 +783,235 @@ mod tests {
         };
         let e = PatternView::grow(&s).unwrap_err();
         assert!(e.contains("wiggle_probability"), "{e}");
+    }
+
+    /// The settings of a blast on a 1 m × 1 m pane: `tnt` kg at `standoff` m.
+    fn loaded(tnt_kg: f64, standoff: f64) -> PatternSettings {
+        PatternSettings {
+            load: BlastLoadSettings {
+                enabled: true,
+                tnt_kg,
+                standoff,
+                ..BlastLoadSettings::default()
+            },
+            ..PatternSettings::default()
+        }
+    }
+
+    #[test]
+    fn the_load_is_off_by_default_and_old_settings_load() {
+        assert!(!PatternSettings::default().load.enabled);
+        let old: PatternSettings = serde_json::from_str(r#"{"crack_length": 0.03}"#).unwrap();
+        assert_eq!(old.crack_length, 0.03);
+        assert_eq!(old.load, BlastLoadSettings::default());
+        let partial: PatternSettings =
+            serde_json::from_str(r#"{"load": {"enabled": true, "tnt_kg": 2.5}}"#).unwrap();
+        assert!(partial.load.enabled);
+        assert_eq!(partial.load.tnt_kg, 2.5);
+        assert_eq!(partial.load.thickness, 0.006);
+        assert!(partial.load.local_spacing && partial.load.arrest);
+        // Unloaded, the view has no load and grows from the pane's centre.
+        let p = PatternView::grow(&PatternSettings {
+            crack_length: 0.05,
+            grid_resolution: 256,
+            ..PatternSettings::default()
+        })
+        .unwrap();
+        assert!(p.load.is_none());
+        assert_eq!(p.crack_length, 0.05);
+        assert_eq!(p.origins, vec![DVec2::new(0.5, 0.5)]);
+    }
+
+    #[test]
+    fn a_small_far_charge_leaves_the_pane_whole() {
+        let p = PatternView::grow(&loaded(0.001, 30.0)).unwrap();
+        let load = p.load.as_ref().unwrap();
+        assert!(load.holds, "peak σ1 {} Pa", load.peak_sigma1);
+        assert!(load.peak_sigma1 > 0.0 && load.peak_sigma1 < 45e6);
+        assert_eq!(p.fragments.len(), 1, "one whole fragment");
+        assert!(p.cracks.is_empty() && p.origins.is_empty());
+        assert!((p.fragments[0].area - 1.0).abs() < 1e-12);
+        let label = load.holds_label().unwrap();
+        assert!(
+            label.starts_with("the pane holds: peak σ1 ") && label.ends_with(" MPa < 45 MPa"),
+            "{label}"
+        );
+        assert!(!load.overlay.ticks.is_empty());
+        assert_eq!(p.fragments_closed_at(p.end_time()), 1);
+    }
+
+    #[test]
+    fn a_kilogram_at_two_metres_breaks_the_pane() {
+        let p = PatternView::grow(&loaded(1.0, 2.0)).unwrap();
+        let load = p.load.as_ref().unwrap();
+        assert!(!load.holds, "peak σ1 {} Pa", load.peak_sigma1);
+        assert!(load.holds_label().is_none());
+        assert!(load.dynamic_load_factor > 0.0);
+        assert!(load.legend().starts_with("peak σ1 "), "{}", load.legend());
+        assert!(p.fragments.len() > 10, "{} fragments", p.fragments.len());
+        let area: f64 = p.fragments.iter().map(|f| f.area).sum();
+        assert!((area - 1.0).abs() < 1e-6, "{area}");
+        // a_c and the origin come from the blast, as `bake fracture --load blast` has them:
+        // the scaled Griffith length at the peak σ1, clamped to [3 grid cells, half the pane];
+        // the peak σ1 of a centred charge is at the pane's centre, within a stress cell.
+        let griffith = fracture::coupling::CouplingParams::FIELD.crack_scale
+            * Material::GLASS.critical_crack_length(load.peak_sigma1);
+        assert_eq!(p.crack_length, griffith.clamp(3.0 / 2048.0, 0.5));
+        assert_ne!(p.crack_length, PatternSettings::default().crack_length);
+        assert_eq!(p.origins, vec![load.peak_at]);
+        assert!(
+            load.peak_at.distance(DVec2::splat(0.5)) < 0.05,
+            "{}",
+            load.peak_at
+        );
+        // With the slider's a_c and the clicked origins (none: the centre) instead.
+        let mut s = loaded(1.0, 2.0);
+        s.crack_length = 0.03;
+        s.load.crack_length_from_blast = false;
+        let p = PatternView::grow(&s).unwrap();
+        assert_eq!(p.crack_length, 0.03);
+        assert_eq!(p.origins, vec![DVec2::splat(0.5)]);
+        assert!(p.fragments.len() > 10, "{} fragments", p.fragments.len());
+    }
+
+    #[test]
+    fn unsteered_growth_in_the_field_is_the_plain_pattern() {
+        let mut s = loaded(1.0, 2.0);
+        s.grid_resolution = 512;
+        s.load.steering = 0.0;
+        s.load.local_spacing = false;
+        s.load.arrest = false;
+        let view = PatternView::grow(&s).unwrap();
+        assert!(!view.load.as_ref().unwrap().holds);
+        assert_eq!(view.arrested, 0);
+        let params = FractureParams {
+            crack_length: view.crack_length,
+            origins: view.origins.clone(),
+            ..s.params()
+        };
+        let outline = Outline::rectangle(s.width, s.height).unwrap();
+        let plain = Grown::new(&outline, &params).unwrap();
+        let cracks: Vec<CrackSeg> = plain
+            .pattern
+            .cracks()
+            .iter()
+            .map(|c| CrackSeg {
+                a: c.start,
+                b: c.end,
+                born: c.born_round,
+            })
+            .collect();
+        assert!(cracks.len() > 10);
+        assert_eq!(view.cracks, cracks, "the same cracks, bit for bit");
+        // Steered, the cracks differ.
+        s.load.steering = 1.0;
+        let steered = PatternView::grow(&s).unwrap();
+        assert_ne!(steered.cracks, cracks);
+    }
+
+    #[test]
+    fn the_overlay_ticks_follow_sigma1() {
+        let mut s = loaded(1.0, 2.0);
+        s.width = 1.5;
+        s.load.charge_offset = [0.13, -0.2];
+        let view = PatternView::grow(&s).unwrap();
+        let overlay = &view.load.as_ref().unwrap().overlay;
+        // About 20 ticks along the longer side: 20 × 14 on a 1.5 m × 1 m pane.
+        assert_eq!(overlay.ticks.len(), 20 * 14);
+        let stress = load_stress(&s).unwrap().unwrap().stress;
+        let mut longest: f64 = 0.0;
+        for t in &overlay.ticks {
+            let p = stress.field.principal(t.at);
+            assert!(
+                (p.sigma1 - t.sigma1).abs() <= 1e-6 * overlay.max_sigma1,
+                "{t:?} {p:?}"
+            );
+            // The same direction (angles mod 180°), where the stress has one.
+            if p.sigma1 - p.sigma2 > 1e-6 * overlay.max_sigma1 {
+                let d = (p.angle_deg - t.angle_deg).rem_euclid(180.0);
+                assert!(d.min(180.0 - d) < 1e-6, "{t:?} vs {p:?}");
+            }
+            let [a, b] = t.ends();
+            assert!((a.distance(b) - t.length).abs() < 1e-12);
+            assert!(((a + b) * 0.5).distance(t.at) < 1e-12);
+            let expected = overlay.full_length * (t.sigma1 / overlay.max_sigma1).max(0.0);
+            assert!((t.length - expected).abs() < 1e-12, "{t:?}");
+            longest = longest.max(t.length);
+        }
+        assert_eq!(longest, overlay.full_length);
+        assert_eq!(sigma_ramp(0.0), [40, 90, 210]);
+        assert_eq!(sigma_ramp(1.0), [200, 30, 30]);
+    }
+
+    #[test]
+    fn a_loaded_export_writes_the_stress() {
+        let dir = tempfile::tempdir().unwrap();
+        let s = loaded(0.001, 30.0);
+        let path = dir.path().join("held.json");
+        export(&s, ExportFormat::Json, &path).unwrap();
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        assert_eq!(json["stats"]["holds"], serde_json::Value::Bool(true));
+        assert_eq!(json["fragments"].as_array().map(Vec::len), Some(0));
+        assert_eq!(json["stress"]["nx"], 32);
+        // A bad load is a message.
+        let mut bad = loaded(-1.0, 2.0);
+        let e = PatternView::grow(&bad).unwrap_err();
+        assert!(e.starts_with("blast load:") && e.contains("tnt"), "{e}");
+        bad.load.tnt_kg = 1.0;
+        bad.load.thickness = 0.0;
+        assert!(PatternView::grow(&bad).unwrap_err().contains("thickness"));
+    }
+
+    #[test]
+    fn a_loaded_export_is_what_bake_fracture_writes() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut s = loaded(1.0, 2.0);
+        s.grid_resolution = 512;
+        s.load.charge_offset = [0.1, -0.05];
+        s.load.steering = 0.7;
+        let ours = dir.path().join("viewer.json");
+        export(&s, ExportFormat::Json, &ours).unwrap();
+        let theirs = dir.path().join("bake.json");
+        let c = s.charge_at();
+        let args: Vec<String> = [
+            "bake",
+            "fracture",
+            "--grid",
+            "512",
+            "--angle-variation",
+            "10",
+            "--wiggle-prob",
+            "0.2",
+            "--wiggle-angle",
+            "20",
+            "--load",
+            "blast",
+            "--tnt",
+            "1",
+            "--standoff",
+            "2",
+            "--steering",
+            "0.7",
+        ]
+        .into_iter()
+        .map(String::from)
+        .chain([
+            "--charge-at".into(),
+            format!("{},{}", c.x, c.y),
+            "--json".into(),
+            theirs.display().to_string(),
+        ])
+        .collect();
+        let code = bake::cli::main_with_renderer(args, &mut std::io::sink(), None);
+        assert_eq!(code, std::process::ExitCode::SUCCESS);
+        let (a, b) = (
+            std::fs::read_to_string(&ours).unwrap(),
+            std::fs::read_to_string(&theirs).unwrap(),
+        );
+        let v: serde_json::Value = serde_json::from_str(&a).unwrap();
+        assert_eq!(v["stats"]["holds"], serde_json::Value::Bool(false));
+        assert!(v["fragments"].as_array().unwrap().len() > 10);
+        assert!(a == b, "the viewer's export differs from bake fracture's");
     }
 }
