@@ -4,8 +4,10 @@
 //! 128² grid `bake fracture --load blast` steers in), each with the same a_c (about 1000
 //! fragments unsteered). Growth only: the field is computed once, outside the timing.
 //!
-//! Besides criterion's own report, the bench prints the interleaved medians of both and
-//! their ratio (the README's figure; the target is at most 2×), with the fragment counts.
+//! A third variant adds what a blast-loaded pane grows with by default: the local crack length
+//! from the field's peak and crack arrest. Besides criterion's own report, the bench prints the
+//! interleaved medians of all three and their ratios to the unsteered (the README's figure; the
+//! target is at most 2×), with the patterns' counts.
 //!
 //! Run with `cargo bench -p fracture --bench steering`.
 
@@ -46,6 +48,38 @@ fn median(mut v: Vec<Duration>) -> Duration {
     v[v.len() / 2]
 }
 
+/// The variants timed: none (plain growth), steering only, and the defaults of a blast-loaded
+/// pane (steering, the local crack length from the peak, arrest at the glass's K_IC / Y).
+fn variants(grid: &StressGrid) -> [(&'static str, Option<SteerParams>); 3] {
+    let peak = grid.max_sigma1().unwrap().0;
+    let glass = Material::GLASS;
+    [
+        ("unsteered", None),
+        ("steered", Some(SteerParams::steering(1.0))),
+        (
+            "steered, local a_c, arrest",
+            Some(SteerParams {
+                steering: 1.0,
+                reference_stress: Some(peak),
+                arrest_toughness: glass.fracture_toughness / glass.geometry_factor,
+            }),
+        ),
+    ]
+}
+
+fn grow(
+    engine: &mut Fracturer,
+    outline: &Outline,
+    p: &FractureParams,
+    grid: &StressGrid,
+    steer: Option<&SteerParams>,
+) -> fracture::CrackPattern {
+    match steer {
+        None => engine.grow(outline, p).unwrap(),
+        Some(s) => engine.grow_steered(outline, p, grid, s).unwrap(),
+    }
+}
+
 fn main() {
     let mut c = Criterion::default()
         .sample_size(20)
@@ -55,47 +89,32 @@ fn main() {
     let outline = Outline::rectangle(1.0, 1.0).unwrap();
     let p = params();
     let grid = field();
+    let variants = variants(&grid);
     let mut engine = Fracturer::new();
-    c.bench_function("growth 2048²", |b| {
-        b.iter(|| black_box(engine.grow(&outline, &p).unwrap().cracks().len()))
-    });
-    c.bench_function("steered growth 2048²", |b| {
-        b.iter(|| {
-            black_box(
-                engine
-                    .grow_steered(&outline, &p, &grid, &SteerParams::steering(1.0))
-                    .unwrap()
-                    .cracks()
-                    .len(),
-            )
-        })
-    });
+    for (name, steer) in &variants {
+        c.bench_function(&format!("growth 2048², {name}"), |b| {
+            b.iter(|| {
+                black_box(
+                    grow(&mut engine, &outline, &p, &grid, steer.as_ref())
+                        .cracks()
+                        .len(),
+                )
+            })
+        });
+    }
 
     // The summary: 11 interleaved runs of each.
-    let (mut plain, mut steered) = (Vec::new(), Vec::new());
-    let (mut n_plain, mut n_steered) = (0, 0);
+    let mut times = vec![Vec::new(); variants.len()];
     for _ in 0..11 {
-        let t = Instant::now();
-        let pattern = engine.grow(&outline, &p).unwrap();
-        plain.push(t.elapsed());
-        n_plain = engine.fragments(&pattern).len();
-        let t = Instant::now();
-        let pattern = engine
-            .grow_steered(&outline, &p, &grid, &SteerParams::steering(1.0))
-            .unwrap();
-        steered.push(t.elapsed());
-        n_steered = engine.fragments(&pattern).len();
+        for (k, (_, steer)) in variants.iter().enumerate() {
+            let t = Instant::now();
+            black_box(grow(&mut engine, &outline, &p, &grid, steer.as_ref()));
+            times[k].push(t.elapsed());
+        }
     }
-    let (a, b) = (median(plain), median(steered));
-    for (name, pattern) in [
-        ("unsteered", engine.grow(&outline, &p).unwrap()),
-        (
-            "steered",
-            engine
-                .grow_steered(&outline, &p, &grid, &SteerParams::steering(1.0))
-                .unwrap(),
-        ),
-    ] {
+    let medians: Vec<Duration> = times.into_iter().map(median).collect();
+    for (k, (name, steer)) in variants.iter().enumerate() {
+        let pattern = grow(&mut engine, &outline, &p, &grid, steer.as_ref());
         let stats = pattern.stats();
         let length: f64 = pattern
             .cracks()
@@ -103,15 +122,15 @@ fn main() {
             .map(|c| (c.end - c.start).length())
             .sum();
         println!(
-            "  {name}: {} crack edges, {} rounds, {} forks, {length:.1} m of crack",
-            stats.edges, stats.rounds, stats.forks
+            "steering summary (medians of 11, interleaved): {name}: {:.2} ms, {:.2}× the unsteered; \
+             {} fragments, {} crack edges, {} rounds, {} forks, {} arrested, {length:.1} m of crack",
+            medians[k].as_secs_f64() * 1e3,
+            medians[k].as_secs_f64() / medians[0].as_secs_f64(),
+            engine.fragments(&pattern).len(),
+            stats.edges,
+            stats.rounds,
+            stats.forks,
+            stats.arrested
         );
     }
-    println!(
-        "steering summary (medians of 11, interleaved): unsteered {:.2} ms ({n_plain} fragments), \
-         steered {:.2} ms ({n_steered} fragments): {:.2}× the unsteered",
-        a.as_secs_f64() * 1e3,
-        b.as_secs_f64() * 1e3,
-        b.as_secs_f64() / a.as_secs_f64()
-    );
 }
