@@ -138,10 +138,12 @@ use crate::math;
 
 pub mod blast;
 pub mod navier;
+pub mod pi;
 pub mod sdof;
 
 pub use blast::{BlastStress, BlastStressParams, PulseShape, blast_stress, blast_stress_posed};
 pub use navier::{Plate, PlateStress, PressureGrid, SeriesTerms};
+pub use pi::{PiAsymptotes, PiPoint, pi_asymptotes, pressure_impulse_curve};
 pub use sdof::{LOAD_FACTOR, LOAD_MASS_FACTOR, MASS_FACTOR, Sdof, SdofPeak};
 
 /// The most cells along one side of a [`PressureGrid`] or [`StressGrid`].
