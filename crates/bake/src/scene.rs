@@ -868,6 +868,34 @@ mod tests {
                 .to_string();
             assert!(e.contains(needle), "{e}");
         }
+        // The coupled mode's steering, spacing and arrest.
+        let pane = "[[charges]]\nposition=[0,0,3]\nmass=1\n[[objects]]\nname='p'\n\
+                    shape={kind='pane',width=1,height=1,thickness=0.006}\n";
+        for (fracture, needle) in [
+            ("{mode='coupled', steering=1.5}", "fracture.steering"),
+            ("{mode='coupled', steering=-0.1}", "fracture.steering"),
+            ("{mode='coupled', spacing='even'}", "even"),
+            ("{mode='coupled', arrest=1}", "expected a boolean"),
+        ] {
+            let text = format!("{pane}fracture = {fracture}\n");
+            let e = LoadedScene::from_toml(&text, "x.toml", Path::new("."))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(needle), "{fracture}: {e}");
+        }
+        let text = format!(
+            "{pane}fracture = {{mode='coupled', steering=0.5, spacing='uniform', arrest=false}}\n"
+        );
+        let ok = LoadedScene::from_toml(&text, "x.toml", Path::new(".")).unwrap();
+        assert!(matches!(
+            ok.scene.objects[0].fracture,
+            Some(FractureSpec::Coupled {
+                steering: 0.5,
+                spacing: Spacing::Uniform,
+                arrest: false,
+                ..
+            })
+        ));
         let e = LoadedScene::open("no-such-scene").unwrap_err().to_string();
         assert!(
             e.contains("unknown scene") && e.contains("brick-wall"),
