@@ -13,7 +13,9 @@
 //! 4. [`glb`]: the deterministic binary glTF writer; [`pattern`]: the pattern as PNG, SVG and
 //!    JSON; [`mesh_io`]: glTF mesh input and atomic (all-or-nothing) file writes;
 //! 5. [`cli`]: the `bake` command line on top of them; [`sheet`]: the hook through which a
-//!    GPU renderer draws contact sheets (`bake --frames`, in the viewer crate's `bake-gpu`).
+//!    GPU renderer draws contact sheets (`bake --frames`, in the viewer crate's `bake-gpu`);
+//!    [`hazard`]: a glazing hazard rating (GSA TS01 / ISO 16933) from a simulated test
+//!    cubicle (`bake hazard`).
 //!
 //! Nothing below [`cli`] parses arguments, and the viewer calls the same functions.
 //!
@@ -37,6 +39,7 @@ pub mod cli;
 pub mod contacts;
 pub mod error;
 pub mod glb;
+pub mod hazard;
 pub mod mesh_io;
 pub mod pattern;
 pub mod pipeline;

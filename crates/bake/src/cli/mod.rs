@@ -16,6 +16,7 @@ use crate::sheet::SheetRenderer;
 
 pub mod curves;
 pub mod fracture;
+pub mod hazard;
 pub mod scene_bake;
 
 /// The `bake` tool.
@@ -24,7 +25,7 @@ pub mod scene_bake;
     name = "bake",
     version,
     about = "Bake blast-wave and fracture animations to glTF (Neff & Fiume 1999)",
-    long_about = "Bake blast-wave and fracture animations to glTF (Neff & Fiume 1999).\n\nWith no subcommand, bakes a scene (default: the built-in 'window') into OUT/<name>.glb and OUT/<name>-pattern.png. The subcommands print blast curves, reflection coefficients, or grow a crack pattern.",
+    long_about = "Bake blast-wave and fracture animations to glTF (Neff & Fiume 1999).\n\nWith no subcommand, bakes a scene (default: the built-in 'window') into OUT/<name>.glb and OUT/<name>-pattern.png. The subcommands print blast curves, reflection coefficients, grow a crack pattern, or rate a pane's blast hazard in a simulated test cubicle.",
     args_conflicts_with_subcommands = true
 )]
 pub struct Cli {
@@ -45,6 +46,9 @@ pub enum Command {
     Reflect(curves::ReflectArgs),
     /// Grow a rapid-fracture crack pattern in a rectangular pane.
     Fracture(Box<fracture::FractureArgs>),
+    /// Rate a pane's blast hazard (GSA TS01 / ISO 16933) from where its glass lands in a
+    /// simulated test cubicle.
+    Hazard(Box<hazard::HazardArgs>),
 }
 
 /// Parses `args` (including the program name) and runs the command; returns the exit code.
@@ -97,6 +101,7 @@ where
         Some(Command::Curves(a)) => a.run(out),
         Some(Command::Reflect(a)) => a.run(out),
         Some(Command::Fracture(a)) => a.run(out),
+        Some(Command::Hazard(a)) => a.run(out),
         None => cli.bake.run(out, renderer, &args),
     };
     match result {
