@@ -410,10 +410,10 @@ impl ViewerApp {
         ui.add(egui::Slider::new(&mut l.charge_offset[1], -5.0..=5.0).text("Charge offset y (m)"));
         ui.add(egui::Slider::new(&mut l.steering, 0.0..=1.0).text("Steering"))
             .on_hover_text("How far each crack turns to run across the local σ1 (0: not at all)");
-        ui.checkbox(&mut l.local_spacing, "Local fork spacing")
+        ui.checkbox(&mut l.local_spacing, "Local crack length")
             .on_hover_text(
-                "Fork once a branch has run a_c·(σ1_peak/σ1)²: smaller fragments where the \
-                 stress is higher (off: every a_c)",
+                "Each tip grows a_c·(σ1_peak/σ1)² a round: forks closer and fragments smaller \
+                 where the stress is higher (off: a_c everywhere)",
             );
         ui.checkbox(&mut l.arrest, "Crack arrest").on_hover_text(
             "Stop a tip where its running crack's stress intensity falls below the glass's \
