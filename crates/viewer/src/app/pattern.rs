@@ -63,8 +63,8 @@ pub struct BlastLoadSettings {
     pub charge_offset: [f64; 2],
     /// How far each crack extension turns towards the direction across the local σ1, 0 to 1.
     pub steering: f64,
-    /// Fork once a branch has run the local crack length a_c·(σ1_peak/σ1)² (smaller fragments
-    /// where the stress is higher), rather than every a_c.
+    /// Grow each tip by the local crack length a_c·(σ1_peak/σ1)² a round (smaller fragments
+    /// where the stress is higher), rather than by a_c everywhere.
     pub local_spacing: bool,
     /// Stop a tip where its running crack's stress intensity falls below the glass's
     /// toughness (K_IC / Y).
