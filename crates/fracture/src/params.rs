@@ -104,17 +104,6 @@ impl FractureParams {
     ///
     /// [`ParamError`] naming the first offending parameter, its value and the accepted range.
     pub fn validate(&self, outline: &Outline) -> Result<Vec<DVec2>, ParamError> {
-        let range = |name: &'static str, value: f64, ok: bool, expected: &'static str| {
-            if ok {
-                Ok(())
-            } else {
-                Err(ParamError::OutOfRange {
-                    name,
-                    value,
-                    expected,
-                })
-            }
-        };
         let a = self.crack_length;
         range(
             "crack_length",
@@ -250,17 +239,6 @@ impl SteerParams {
     ///
     /// [`ParamError::OutOfRange`] naming the first offending field.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let range = |name: &'static str, value: f64, ok: bool, expected: &'static str| {
-            if ok {
-                Ok(())
-            } else {
-                Err(ParamError::OutOfRange {
-                    name,
-                    value,
-                    expected,
-                })
-            }
-        };
         range(
             "steering",
             self.steering,
@@ -288,6 +266,24 @@ impl SteerParams {
 impl Default for SteerParams {
     fn default() -> Self {
         Self::DEFAULT
+    }
+}
+
+/// `Ok(())` when `ok`, else the [`ParamError::OutOfRange`] of `name`.
+fn range(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    expected: &'static str,
+) -> Result<(), ParamError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(ParamError::OutOfRange {
+            name,
+            value,
+            expected,
+        })
     }
 }
 

@@ -225,22 +225,12 @@ impl From<BlastError> for CouplingError {
 }
 
 impl Pane {
-    /// What `charge` does to this pane posed at `pose` (see the
-    /// [module docs](crate::coupling)): the load ([`pane_load`]), the response
-    /// ([`Pane::respond`]) and, if it breaks, the pattern's
-    /// crack length and origin for `coupling`.
-    ///
-    /// # Errors
-    ///
-    /// [`CouplingError`] when a pane dimension or a coupling parameter is out of range, or
-    /// the blast cannot be evaluated at the pane (a charge on it).
-    pub fn respond_to_charge(
+    /// This pane's dimensions and `coupling`, checked: the crack scale, the grid resolution
+    /// and the pattern crack length's range on that grid.
+    fn check_coupling(
         &self,
-        charge: &Charge,
-        pose: &Pose,
         coupling: &CouplingParams,
-    ) -> Result<ChargeResponse, CouplingError> {
-        let (width, height) = (self.width, self.height);
+    ) -> Result<(f64, u32, (f64, f64)), CouplingError> {
         self.check_dimensions()?;
         let k = coupling.crack_scale;
         if !(k.is_finite() && k > 0.0) {
@@ -258,14 +248,34 @@ impl Pane {
                 expected: "cells in 16..=65536",
             });
         }
-        let cell = width.max(height) / f64::from(g);
-        let Some((shortest, longest)) = pattern_crack_range(width, height, g) else {
+        let Some(range) = pattern_crack_range(self.width, self.height, g) else {
             return Err(CouplingError::OutOfRange {
                 name: "grid_resolution",
                 value: f64::from(g),
                 expected: "at least 6 × the pane's aspect ratio (longer / shorter side)",
             });
         };
+        Ok((k, g, range))
+    }
+
+    /// What `charge` does to this pane posed at `pose` (see the
+    /// [module docs](crate::coupling)): the load ([`pane_load`]), the response
+    /// ([`Pane::respond`]) and, if it breaks, the pattern's
+    /// crack length and origin for `coupling`.
+    ///
+    /// # Errors
+    ///
+    /// [`CouplingError`] when a pane dimension or a coupling parameter is out of range, or
+    /// the blast cannot be evaluated at the pane (a charge on it).
+    pub fn respond_to_charge(
+        &self,
+        charge: &Charge,
+        pose: &Pose,
+        coupling: &CouplingParams,
+    ) -> Result<ChargeResponse, CouplingError> {
+        let (width, height) = (self.width, self.height);
+        let (k, g, (shortest, longest)) = self.check_coupling(coupling)?;
+        let cell = width.max(height) / f64::from(g);
         let load = pane_load(charge, pose, width, height, self.thickness)?;
         let response = self.respond(load.peak_pressure)?;
         let seed = match response {
@@ -334,25 +344,7 @@ impl Pane {
         stress: &crate::stress::BlastStressParams,
     ) -> Result<StressResponse, CouplingError> {
         use crate::stress::StressError;
-        let (width, height) = (self.width, self.height);
-        self.check_dimensions()?;
-        let k = coupling.crack_scale;
-        if !(k.is_finite() && k > 0.0) {
-            return Err(CouplingError::OutOfRange {
-                name: "crack_scale",
-                value: k,
-                expected: "a finite factor > 0",
-            });
-        }
-        let g = coupling.grid_resolution;
-        let range = pattern_crack_range(width, height, g).filter(|_| (16..=65536).contains(&g));
-        let Some((shortest, longest)) = range else {
-            return Err(CouplingError::OutOfRange {
-                name: "grid_resolution",
-                value: f64::from(g),
-                expected: "cells in 16..=65536, at least 6 × the pane's aspect ratio (longer / shorter side)",
-            });
-        };
+        let (k, g, (shortest, longest)) = self.check_coupling(coupling)?;
         let field = crate::stress::blast_stress_posed(self, charge, pose, stress)
             .map_err(CouplingError::Stress)?;
         let grid = &field.grid;
