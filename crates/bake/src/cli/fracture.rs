@@ -219,7 +219,8 @@ struct Blast {
     arrest: bool,
 }
 
-fn number(
+/// `text` as a finite number that `ok` accepts, or an error naming `arg` with `expected`.
+pub(crate) fn number(
     arg: &str,
     text: &str,
     ok: impl Fn(f64) -> bool,

@@ -28,6 +28,7 @@ use std::path::{Path, PathBuf};
 
 use blast_core::explosive::Explosive;
 
+use crate::cli::fracture::number;
 use crate::error::BakeError;
 use crate::hazard::{HazardTest, PaneSize, SCENE_NAME};
 use crate::mesh_io::write_all_atomic;
@@ -84,20 +85,6 @@ pub struct HazardArgs {
     /// Write the pane's pressure–impulse breakage threshold as CSV to this file.
     #[arg(long = "pi-curve", value_name = "PATH")]
     pub pi_curve: Option<PathBuf>,
-}
-
-/// `text` as a finite number that `ok` accepts, or an error naming `arg`.
-fn number(
-    arg: &str,
-    text: &str,
-    ok: impl Fn(f64) -> bool,
-    expected: &str,
-) -> Result<f64, BakeError> {
-    text.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite() && ok(*v))
-        .ok_or_else(|| BakeError::argument(arg, text, expected))
 }
 
 /// The pane of `--pane WxHxT`.
