@@ -287,3 +287,125 @@ fn crack_length_of_many_panes_grows_without_panicking() {
         );
     }
 }
+
+/// The `fracture` target's input `fuzz_inputs/fracture-branch-stopped-twice.bin`, decoded as
+/// the target decodes it (`cargo +nightly fuzz fmt fracture <file>` prints it): a
+/// 1e300 m × 1e300 m rectangle, crack length 1e300 m, eight origins (one at 2.5e229 m), random
+/// forks of 0.01°, a 53-cell grid, at most 18 edges and 45 rounds.
+fn branch_stopped_twice_input() -> (
+    f64,
+    fracture::FractureParams,
+    fracture::ShatterParams,
+    Vec<fracture::glam::DVec2>,
+) {
+    use fracture::glam::DVec2;
+    use fracture::{ForkChoice, FractureParams, ShatterParams};
+    let micro = f64::from(1_869_573_999_i32) * 1e-6;
+    let centi = f64::from(3855_i16) / 100.0;
+    let origins = vec![
+        DVec2::new(centi, centi),
+        DVec2::new(centi, micro),
+        DVec2::new(micro, micro),
+        DVec2::new(2.511_426_325_780_558e229, micro),
+        DVec2::new(micro, micro),
+        DVec2::new(micro, micro),
+        DVec2::new(micro, micro),
+        DVec2::new(micro, centi),
+    ];
+    let params = FractureParams {
+        crack_length: 1e300,
+        origins: origins.clone(),
+        direction_deg: None,
+        branch_angle_deg: 0.01,
+        angle_variation_deg: 1e-300,
+        wiggle_probability: 0.0,
+        wiggle_angle_deg: 0.0,
+        fork_choice: ForkChoice::Random,
+        // 51,967 folded below 257 by the target.
+        grid_resolution: 51_967 % 257,
+        seed: 574_341_877_437_244_413,
+        max_edges: 18,
+        max_rounds: 45,
+    };
+    // Thickness 1e300 and density 1e-300 (the target's specials 61 and 203).
+    let slab = ShatterParams {
+        thickness: 1e300,
+        density: 1e-300,
+        uv: None,
+    };
+    (1e300, params, slab, origins)
+}
+
+/// The `fracture` target's crash: `live -= 1` underflowed (in release it wrapped round and
+/// growth went on with a wrong count). On a 1e300 m pane the squared length of a crack that
+/// ended on another overflowed, so its final length was +∞, which growth took for "still
+/// propagating": the next collision stopped the same edge a second time. An outline's
+/// coordinates are now at most `MAX_COORDINATE` (1e150 m, where squared lengths stay finite),
+/// and the growth keeps whether an edge propagates as a flag of its own, cleared once. The
+/// exact input is refused, naming the vertex and the accepted range.
+#[test]
+fn fracture_branch_stopped_twice_is_refused_as_an_outline_too_large() {
+    use fracture::{MAX_COORDINATE, Outline, OutlineError};
+    let (side, _, _, _) = branch_stopped_twice_input();
+    let e = Outline::rectangle(side, side).expect_err("a 1e300 m pane");
+    assert_eq!(
+        e,
+        OutlineError::TooLarge {
+            index: 1,
+            value: 1e300
+        }
+    );
+    let message = e.to_string();
+    assert!(
+        message.contains("vertex 1") && message.contains("1e300") && message.contains("1e150"),
+        "{message}"
+    );
+    assert!(Outline::rectangle(MAX_COORDINATE, MAX_COORDINATE).is_ok());
+}
+
+/// The same growth on the largest pane accepted (1e150 m square; the origin beyond it left out):
+/// every crack ends once, and the pattern's bookkeeping adds up: each crack's end is of one
+/// kind, and growth ended because nothing propagated or at a cap, never with a count that
+/// wrapped round.
+#[test]
+fn fracture_branch_stopped_twice_grows_once_on_the_largest_pane() {
+    use fracture::{CrackEnd, MAX_COORDINATE, Outline, shatter};
+    let (_, mut params, slab, origins) = branch_stopped_twice_input();
+    let outline = Outline::rectangle(MAX_COORDINATE, MAX_COORDINATE).expect("the largest pane");
+    params.origins = origins
+        .into_iter()
+        .filter(|&o| outline.contains(o))
+        .collect();
+    assert_eq!(params.origins.len(), 7);
+    let pattern = fracture::Fracturer::new()
+        .grow(&outline, &params)
+        .expect("valid parameters");
+    let stats = pattern.stats();
+    assert!(stats.edges <= params.max_edges, "{stats:?}");
+    assert!(stats.rounds <= params.max_rounds, "{stats:?}");
+    let mut ends = [0usize; 3];
+    for c in pattern.cracks() {
+        assert!(c.start.is_finite() && c.end.is_finite(), "{c:?}");
+        assert!(c.end_round >= c.born_round, "{c:?}");
+        match c.ended {
+            CrackEnd::HitCrack(_) | CrackEnd::HitOutline(_) => ends[0] += 1,
+            CrackEnd::Forked | CrackEnd::Extended => ends[1] += 1,
+            CrackEnd::Capped | CrackEnd::Arrested => ends[2] += 1,
+        }
+    }
+    // Each collision ended exactly one crack; each fork ended one and started two.
+    assert_eq!(ends[0], stats.collisions, "{stats:?}");
+    assert_eq!(ends[1], stats.forks, "{stats:?}");
+    assert_eq!(
+        pattern.cracks().len(),
+        2 * params.origins.len() + 2 * stats.forks,
+        "{stats:?}"
+    );
+    // Dangling tips only where growth was capped.
+    assert!(ends[2] == 0 || stats.capped, "{stats:?}");
+    // The whole pipeline refuses or succeeds; it never panics.
+    match shatter(&outline, &params, &slab) {
+        Ok(s) => assert!(s.shards.iter().all(|p| p.mass.mass.is_finite())),
+        Err(e) => assert!(!e.to_string().contains('\n'), "{e}"),
+    }
+}

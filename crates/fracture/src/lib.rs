@@ -156,7 +156,7 @@ pub use glam;
 pub use arrangement::Fragment;
 pub use engine::Fracturer;
 pub use grid::GridMemory;
-pub use outline::{Outline, OutlineError};
+pub use outline::{MAX_COORDINATE, Outline, OutlineError};
 pub use params::{
     ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG, ParamError, SteerParams,
 };

@@ -20,6 +20,13 @@ pub enum OutlineError {
         /// The vertex index.
         index: usize,
     },
+    /// A coordinate is larger in magnitude than [`MAX_COORDINATE`].
+    TooLarge {
+        /// The vertex index.
+        index: usize,
+        /// The coordinate, metres.
+        value: f64,
+    },
     /// Two consecutive vertices coincide.
     DuplicateVertex {
         /// The index of the second of the two.
@@ -48,6 +55,10 @@ impl fmt::Display for OutlineError {
                     "outline vertex {index} is not finite: expected finite metres"
                 )
             }
+            Self::TooLarge { index, value } => write!(
+                f,
+                "outline vertex {index} has a coordinate of {value:e} m: expected |x| and |y| <= {MAX_COORDINATE:e} m"
+            ),
             Self::DuplicateVertex { index } => write!(
                 f,
                 "outline vertex {index} repeats the previous one: expected distinct consecutive vertices"
@@ -65,6 +76,12 @@ impl fmt::Display for OutlineError {
 
 impl core::error::Error for OutlineError {}
 
+/// The largest coordinate magnitude an outline accepts, metres: far beyond any pane, and small
+/// enough that every squared distance, area and crack length computed from the outline stays
+/// finite (√`f64::MAX` ≈ 1.3·10¹⁵⁴). A larger outline overflowed lengths to infinity, which
+/// growth took for a crack still propagating.
+pub const MAX_COORDINATE: f64 = 1e150;
+
 /// A panel outline: a simple polygon in metres, counter-clockwise (interior on the left).
 ///
 /// [`Outline::new`] accepts either orientation and reverses a clockwise input, so vertex `0`
@@ -72,8 +89,8 @@ impl core::error::Error for OutlineError {}
 /// supported.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outline {
-    points: Vec<DVec2>,
-    area: f64,
+    pub(crate) points: Vec<DVec2>,
+    pub(crate) area: f64,
 }
 
 impl Outline {
@@ -81,9 +98,10 @@ impl Outline {
     ///
     /// # Errors
     ///
-    /// [`OutlineError`] when there are fewer than three vertices, a coordinate is not finite,
-    /// consecutive vertices repeat, the area is zero or two sides intersect. The simplicity check
-    /// is O(n²), fine for panel outlines of up to a few thousand vertices.
+    /// [`OutlineError`] when there are fewer than three vertices, a coordinate is not finite or
+    /// larger in magnitude than [`MAX_COORDINATE`], consecutive vertices repeat, the area is
+    /// zero or two sides intersect. The simplicity check is O(n²), fine for panel outlines of
+    /// up to a few thousand vertices.
     pub fn new(mut points: Vec<DVec2>) -> Result<Self, OutlineError> {
         let n = points.len();
         if n < 3 {
@@ -91,6 +109,14 @@ impl Outline {
         }
         if let Some(index) = points.iter().position(|p| !p.is_finite()) {
             return Err(OutlineError::NonFinite { index });
+        }
+        if let Some((index, p)) = points
+            .iter()
+            .enumerate()
+            .find(|(_, p)| p.abs().max_element() > MAX_COORDINATE)
+        {
+            let value = if p.x.abs() > MAX_COORDINATE { p.x } else { p.y };
+            return Err(OutlineError::TooLarge { index, value });
         }
         for i in 0..n {
             if points[i] == points[(i + 1) % n] {
@@ -139,7 +165,7 @@ impl Outline {
     /// # Errors
     ///
     /// [`OutlineError::ZeroArea`] or [`OutlineError::NonFinite`] when a side is not a finite
-    /// positive length.
+    /// positive length, [`OutlineError::TooLarge`] when it exceeds [`MAX_COORDINATE`].
     pub fn rectangle(width: f64, height: f64) -> Result<Self, OutlineError> {
         if !(width.is_finite() && height.is_finite()) {
             return Err(OutlineError::NonFinite { index: 2 });

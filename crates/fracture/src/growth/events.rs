@@ -21,7 +21,7 @@ impl Run<'_> {
         core::mem::swap(&mut now, &mut self.due[round as usize % ring]);
         for &id in &now {
             let ray = self.rays[id as usize];
-            if ray.end_len.is_finite() {
+            if !ray.propagating {
                 continue;
             }
             let need = (until - ray.birth) * ray.speed;
@@ -180,7 +180,7 @@ impl Run<'_> {
                 self.run_head_on(ev, branches);
                 continue;
             }
-            if self.rays[v].end_len.is_finite() {
+            if !self.rays[v].propagating {
                 continue;
             }
             // The other edge must really have got there (it may have ended before).
@@ -196,7 +196,20 @@ impl Run<'_> {
     #[inline(always)]
     fn stopped(&mut self, id: u32, branches: &mut [Branch]) {
         branches[self.branch_of[id as usize] as usize].alive = false;
-        self.live -= 1;
+    }
+
+    /// Marks edge `id` as ended and takes it out of the propagating count; returns whether it
+    /// was propagating. The one place the count falls: an edge that already ended (which no
+    /// caller should ask for) changes nothing, so the count stays the number of propagating
+    /// edges in every build, and growth ends exactly when the last one stops.
+    #[inline(always)]
+    fn close(&mut self, id: u32) -> bool {
+        let ray = &mut self.rays[id as usize];
+        let was = ray.propagating;
+        debug_assert!(was, "edge {id} ended twice");
+        ray.propagating = false;
+        self.live -= usize::from(was);
+        was
     }
 
     /// Runs a scheduled collision of two edges running head on along one line, computed while
@@ -206,9 +219,12 @@ impl Run<'_> {
     #[inline(never)]
     fn run_head_on(&mut self, ev: Event, branches: &mut [Branch]) {
         let (v, o) = (ev.victim, ev.other);
-        let other_len = self.rays[o as usize].end_len;
-        if self.rays[v as usize].end_len.is_finite() {
-            if other_len.is_infinite() {
+        let (other_len, other_runs) = {
+            let r = &self.rays[o as usize];
+            (r.end_len, r.propagating)
+        };
+        if !self.rays[v as usize].propagating {
+            if other_runs {
                 self.test_pair(o, v, f64::INFINITY);
             }
             return;
@@ -219,7 +235,7 @@ impl Run<'_> {
         }
         self.terminate(v, o, ev.s_other);
         self.stopped(v, branches);
-        if other_len.is_infinite() {
+        if other_runs {
             self.stop_on_tip(o, v);
             self.stopped(o, branches);
         }
@@ -239,9 +255,12 @@ impl Run<'_> {
         self.end_on(id, v, tip);
     }
 
-    /// Ends edge `id` at vertex `v`, on edge `hit`.
+    /// Ends the propagating edge `id` at vertex `v`, on edge `hit` (nothing if it has ended).
     #[inline(always)]
     fn end_on(&mut self, id: u32, v: u32, hit: u32) {
+        if !self.close(id) {
+            return;
+        }
         let p = self.vertices[v as usize];
         let len = (p - self.edges[id as usize].a).length();
         self.rays[id as usize].end_len = len;
@@ -256,13 +275,16 @@ impl Run<'_> {
 
     /// Ends the propagating edge `id` at growth time `t` (a fork, a wiggle or a cap); returns
     /// its end vertex.
+    /// (An edge that has already ended keeps its end, which is returned.)
     pub(super) fn end_at(&mut self, id: u32, t: f64, how: CrackEnd) -> u32 {
+        if !self.close(id) {
+            return self.edges[id as usize].end_v;
+        }
         let ray = self.rays[id as usize];
         let len = (t - ray.birth) * ray.speed;
         let tip = ray.a + ray.dir * len;
         let v = self.vertex(tip);
         self.rays[id as usize].end_len = len;
-        self.live -= 1;
         let e = &mut self.edges[id as usize];
         e.b = tip;
         e.len = len;
@@ -364,6 +386,7 @@ mod tests {
             speed: 1.0,
             marked: len,
             end_len: len,
+            propagating: len.is_infinite(),
             parent: NONE,
             sibling: NONE,
         }

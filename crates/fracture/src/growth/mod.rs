@@ -187,6 +187,10 @@ struct Ray {
     marked: f64,
     /// Final length; +∞ while the edge propagates.
     end_len: f64,
+    /// Whether the tip still propagates: set when the edge starts, cleared once, by
+    /// [`Run::close`], when it ends. The state is this flag, never `end_len` (a final length
+    /// is finite for any valid outline, but the flag does not rest on that).
+    propagating: bool,
     parent: u32,
     sibling: u32,
 }
@@ -237,7 +241,8 @@ struct Run<'a> {
     due: Vec<Vec<u32>>,
     /// Scratch for the bucket being run.
     due_now: Vec<u32>,
-    /// Propagating edges.
+    /// Propagating edges: raised by [`push_edge`](Self::push_edge), lowered only by
+    /// [`close`](Self::close), once per edge; growth ends when it is 0.
     live: usize,
     /// Edges met while marking a stretch.
     found: Vec<u32>,
@@ -331,6 +336,7 @@ impl Run<'_> {
             speed: 1.0,
             marked: len,
             end_len: len,
+            propagating: false,
             parent: NONE,
             sibling: NONE,
         });
@@ -378,6 +384,7 @@ impl Run<'_> {
             speed,
             marked: 0.0,
             end_len: f64::INFINITY,
+            propagating: true,
             parent,
             sibling,
         });

@@ -749,3 +749,72 @@ fn centroid(poly: &[DVec2]) -> DVec2 {
     }
     c / (3.0 * a)
 }
+
+#[test]
+fn an_edge_whose_length_overflows_still_ends_once() {
+    // The `fracture` fuzz target's crash, below the outline's own range check: on a
+    // 1e300 m pane (built here without `Outline::new`, which now refuses it) a crack that
+    // ends on another gets a squared length of 1e600, so its final length is +∞. Growth once
+    // took that for "still propagating", stopped the edge again at its next collision and
+    // underflowed the count of propagating edges. The state is now a flag of its own.
+    let side = 1e300;
+    let o = Outline {
+        points: alloc::vec![
+            DVec2::ZERO,
+            DVec2::new(side, 0.0),
+            DVec2::new(side, side),
+            DVec2::new(0.0, side),
+        ],
+        area: f64::INFINITY,
+    };
+    let micro = f64::from(1_869_573_999_i32) * 1e-6;
+    let centi = 38.55;
+    let p = FractureParams {
+        crack_length: 1e300,
+        origins: alloc::vec![
+            DVec2::new(centi, centi),
+            DVec2::new(centi, micro),
+            DVec2::new(micro, micro),
+            DVec2::new(2.511_426_325_780_558e229, micro),
+            DVec2::new(micro, micro),
+            DVec2::new(micro, micro),
+            DVec2::new(micro, micro),
+            DVec2::new(micro, centi),
+        ],
+        direction_deg: None,
+        branch_angle_deg: 0.01,
+        angle_variation_deg: 1e-300,
+        wiggle_probability: 0.0,
+        wiggle_angle_deg: 0.0,
+        fork_choice: ForkChoice::Random,
+        grid_resolution: 53,
+        seed: 574_341_877_437_244_413,
+        max_edges: 18,
+        max_rounds: 45,
+    };
+    let pat = Fracturer::new().grow(&o, &p).unwrap();
+    let stats = pat.stats();
+    // Some crack did end with an infinite length (the case this guards).
+    assert!(
+        pat.cracks()
+            .iter()
+            .any(|c| !(c.end - c.start).length().is_finite()),
+        "{stats:?}"
+    );
+    // Each collision ended one crack, each fork one, and the rest dangle at the cap: every
+    // crack has exactly one end, and growth stopped within its limits.
+    let hits = pat
+        .cracks()
+        .iter()
+        .filter(|c| matches!(c.ended, CrackEnd::HitCrack(_) | CrackEnd::HitOutline(_)))
+        .count();
+    let forked = pat
+        .cracks()
+        .iter()
+        .filter(|c| c.ended == CrackEnd::Forked)
+        .count();
+    assert_eq!(hits, stats.collisions, "{stats:?}");
+    assert_eq!(forked, stats.forks, "{stats:?}");
+    assert_eq!(pat.cracks().len(), 2 * 8 + 2 * stats.forks, "{stats:?}");
+    assert!(stats.rounds <= p.max_rounds, "{stats:?}");
+}
