@@ -1,7 +1,7 @@
 //! The fracture step of the bake: a pane and a charge → shards as rigid bodies.
 //!
 //! The physics is the fracture crate's. In the coupled mode (the default) each charge loads
-//! the pane's whole bending-stress field ([`fracture::coupling::Pane::respond_to_blast_stress`]:
+//! the pane's whole bending-stress field ([`fracture::coupling::Pane::respond_to_blast`]:
 //! the Navier series of the simply supported plate under the reflected pressure at every
 //! point, times the dynamic load factor of its first mode under the actual pulse) on 32 cells
 //! along the longer side. Below the glass's breaking stress the pane holds; above it the
@@ -26,11 +26,8 @@ use blast_core::body::Pose;
 use blast_core::curves::Charge;
 use blast_core::mesh::{MassProperties, Mesh};
 use fracture::convex::{convex_pieces, simplify_outline};
-use fracture::coupling::{
-    self, CouplingParams, Material as FractureMaterial, Pane, StressResponse,
-};
+use fracture::coupling::{self, ChargeFrame, FieldCoupling, Material as FractureMaterial, Pane};
 use fracture::shatter::ShatterParams;
-use fracture::stress::BlastStressParams;
 use fracture::triangulate::triangulate;
 use fracture::{FractureParams, Fracturer, Outline};
 use glam::{DVec2, DVec3};
@@ -38,17 +35,15 @@ use glam::{DVec2, DVec3};
 use crate::error::BakeError;
 use crate::glb;
 use crate::pattern::PatternDrawing;
-use crate::pattern::blast::{steer_cells, steer_params, stress_cells};
 use crate::scene::{FractureSpec, LoadedScene, ObjectSpec, ShapeSpec, Spacing};
 
 /// Occupancy-grid resolution the bake grows patterns on (cells on the longer side).
 pub const GRID: u32 = 2048;
 
-/// Fragments smaller than this, m² (1 mm²), are glass dust, left out of the scene: a speck
-/// at a crack's end on the outline can be a tenth of a micrometre across, and the blast on
-/// its broken sides, thousands of times its face, would fling it at hundreds of metres per
-/// second. Their count and mass are reported ([`PaneReport::specks`]).
-pub const SPECK_AREA: f64 = 1e-6;
+/// Fragments smaller than this, m², are glass dust, left out of the scene; their count and
+/// mass are reported ([`PaneReport::specks`]). The fracture crate's rule
+/// ([`fracture::SPECK_AREA`], [`fracture::PaneShard::is_speck`]).
+pub use fracture::SPECK_AREA;
 
 /// What the fracture step did to a pane.
 #[derive(Clone, Debug, PartialEq)]
@@ -108,8 +103,8 @@ pub(crate) struct PaneJob<'a> {
     pub spec: &'a ObjectSpec,
     /// The pane's pose (its faces ±Z of its frame, centred).
     pub pose: &'a Pose,
-    /// The charges (at least one).
-    pub charges: &'a [Charge],
+    /// The charges (at least one), each with its detonation time, s.
+    pub charges: &'a [(Charge, f64)],
     /// Pattern seed.
     pub seed: u64,
     /// Density of the glass, kg/m³.
@@ -163,7 +158,7 @@ pub(crate) fn fracture_pane(
     // its loads from the coupling instead, so that each is computed once.
     let strongest = || -> Result<coupling::PaneLoad, BakeError> {
         let mut best: Option<coupling::PaneLoad> = None;
-        for c in job.charges {
+        for (c, _) in job.charges {
             let load = coupling::pane_load(c, job.pose, width, height, thickness).map_err(blast)?;
             if best.is_none_or(|b| load.peak_pressure > b.peak_pressure) {
                 best = Some(load);
@@ -199,82 +194,31 @@ pub(crate) fn fracture_pane(
                     ..FractureMaterial::GLASS
                 },
             };
-            let coupling = CouplingParams {
+            let coupling = FieldCoupling {
                 crack_scale,
                 grid_resolution: GRID,
+                steering,
+                local_spacing: spacing == Spacing::Local,
+                arrest,
+                ..FieldCoupling::DEFAULT
             };
-            let (nx, ny) = stress_cells(width, height);
-            let stress_params = BlastStressParams {
-                nx,
-                ny,
-                ..BlastStressParams::DEFAULT
-            };
-            let mut seeds = Vec::new();
-            let mut strongest: Option<StressResponse> = None;
-            for charge in job.charges {
-                let response = pane
-                    .respond_to_blast_stress(charge, job.pose, &coupling, &stress_params)
-                    .map_err(|error| BakeError::Coupling {
-                        scene: scene.clone(),
-                        object: name.into(),
-                        error,
-                    })?;
-                let peak_pressure = response
-                    .stress
-                    .peak_pressure
-                    .values()
-                    .iter()
-                    .copied()
-                    .fold(0.0, f64::max);
-                report.peak_pressure = report.peak_pressure.max(peak_pressure);
-                if let Some(seed) = response.seed {
-                    seeds.push((response.peak_sigma1, seed));
-                }
-                if strongest
-                    .as_ref()
-                    .is_none_or(|s| response.peak_sigma1 > s.peak_sigma1)
-                {
-                    strongest = Some(response);
-                }
-            }
-            seeds.sort_by(|a, b| b.0.total_cmp(&a.0));
-            let Some(crack_length) = seeds.iter().map(|s| s.1.crack_length).reduce(f64::min) else {
+            let response = pane
+                .respond_to_blast(job.charges, ChargeFrame::World(job.pose), &coupling)
+                .map_err(|error| BakeError::Coupling {
+                    scene: scene.clone(),
+                    object: name.into(),
+                    error,
+                })?;
+            report.peak_pressure = response.peak_pressure;
+            let Some(breakage) = response.breakage else {
                 return Ok((report, None));
             };
-            report.griffith_crack_length = seeds
-                .iter()
-                .map(|s| s.1.griffith_crack_length)
-                .reduce(f64::min);
-            let mut origins: Vec<DVec2> = Vec::new();
-            for (_, seed) in &seeds {
-                if origins
-                    .iter()
-                    .all(|o| o.distance(seed.origin) >= crack_length)
-                {
-                    origins.push(seed.origin);
-                }
-            }
-            // Some: a seed came from a charge, and the strongest is at least as strong.
-            let strongest = strongest.expect("a charge broke the pane");
-            let (sx, sy) = steer_cells(width, height);
-            let field =
-                strongest
-                    .stress
-                    .field
-                    .grid(sx, sy)
-                    .map_err(|error| BakeError::Coupling {
-                        scene: scene.clone(),
-                        object: name.into(),
-                        error: fracture::coupling::CouplingError::Stress(error),
-                    })?;
-            let steer = steer_params(
-                &pane.material,
-                strongest.peak_sigma1,
-                steering,
-                spacing == Spacing::Local,
-                arrest,
-            );
-            (crack_length, origins, Some((field, steer)))
+            report.griffith_crack_length = Some(breakage.griffith_crack_length);
+            (
+                breakage.crack_length,
+                breakage.origins,
+                Some((breakage.steer_field, breakage.steer)),
+            )
         }
         FractureSpec::Manual {
             crack_length,
@@ -337,13 +281,12 @@ pub(crate) fn fracture_pane(
         .and_then(|d| d.png())
         .ok();
 
-    let corner = DVec2::new(0.5 * width, 0.5 * height);
     let shards = shattered
         .shards
         .into_iter()
         .enumerate()
         .filter(|(_, shard)| {
-            let speck = shard.fragment.area < SPECK_AREA;
+            let speck = shard.is_speck();
             if speck {
                 report.specks.0 += 1;
                 report.specks.1 += shard.mass.mass;
@@ -378,8 +321,8 @@ pub(crate) fn fracture_pane(
                     },
                 ],
             };
+            let pose = shard.world_pose(job.pose, &outline);
             let centre = shard.position.truncate();
-            let position = job.pose.transform_point((centre - corner).extend(0.0));
             let h = 0.5 * thickness;
             let fail = |reason: String| BakeError::Collider {
                 scene: scene.clone(),
@@ -410,7 +353,7 @@ pub(crate) fn fracture_pane(
             Ok(ShardBody {
                 mesh: shard.prism,
                 mass: shard.mass,
-                pose: Pose::new(position, job.pose.rotation),
+                pose,
                 render,
                 front_area: shard.fragment.area,
                 pieces,

@@ -1,6 +1,6 @@
 //! Cost of the blast curves and of the reflection coefficient.
 //!
-//! `cargo bench -p blast-core --bench curves` prints criterion's estimates and, at the end, one
+//! `cargo bench -p blastfx-core --bench curves` prints criterion's estimates and, at the end, one
 //! summary line per benchmark with the median in nanoseconds (the figure the README quotes; the
 //! target for the full set of curve values at one Z is 50 ns).
 

@@ -1,6 +1,6 @@
 //! Loading-phase throughput: panel-steps per second on one core (target ≥ 50 million).
 //!
-//! `cargo bench -p blast-core --bench loading`
+//! `cargo bench -p blastfx-core --bench loading`
 //!
 //! 64 panes of 0.4 m × 0.4 m with 512 panels on each large face (32 768 front panels) on a sphere
 //! of 5 m round a 1 kg charge, all struck, then stepped with `dt = 1 ns` so that every panel stays active through the measurement

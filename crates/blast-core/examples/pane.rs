@@ -1,6 +1,6 @@
 //! A window pane hit by a charge: loading, then ballistic flight.
 //!
-//! `cargo run -p blast-core --example pane`
+//! `cargo run -p blastfx-core --example pane`
 //!
 //! 1 kg of TNT 4 m in front of a 1.2 m × 0.9 m × 6 mm glass pane (2500 kg/m³), the pane split
 //! into panels of at most 1 cm². Prints the pulse on the centre panel, the loading time and the

@@ -9,7 +9,7 @@
 //! (growth, fragments, triangulation; voronator's diagram and the triangulation of its cells),
 //! each stage timed on its own.
 //!
-//! Run with `cargo bench -p fracture`.
+//! Run with `cargo bench -p blastfx-fracture`.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};

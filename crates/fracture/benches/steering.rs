@@ -9,7 +9,7 @@
 //! interleaved medians of all three and their ratios to the unsteered (the README's figure; the
 //! target is at most 2×), with the patterns' counts.
 //!
-//! Run with `cargo bench -p fracture --bench steering`.
+//! Run with `cargo bench -p blastfx-fracture --bench steering`.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};

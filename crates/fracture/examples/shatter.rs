@@ -1,6 +1,6 @@
 //! Shatters a 1 m × 1 m, 6 mm glass pane and prints what came out.
 //!
-//! `cargo run --release -p fracture --example shatter -- [a_c metres] [grid cells]`
+//! `cargo run --release -p blastfx-fracture --example shatter -- [a_c metres] [grid cells]`
 
 use fracture::{FractureParams, Fracturer, Outline, ShatterParams};
 

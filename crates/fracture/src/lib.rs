@@ -139,6 +139,7 @@ pub mod coupling;
 pub mod grid;
 pub mod growth;
 pub mod outline;
+pub mod pane;
 pub mod params;
 pub mod pattern;
 pub mod rng;
@@ -157,12 +158,13 @@ pub use arrangement::Fragment;
 pub use engine::Fracturer;
 pub use grid::GridMemory;
 pub use outline::{MAX_COORDINATE, Outline, OutlineError};
+pub use pane::{Material, Pane};
 pub use params::{
     ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG, ParamError, SteerParams,
 };
 pub use pattern::{Crack, CrackEnd, CrackPattern, GrowthStats};
 #[cfg(feature = "triangulation")]
-pub use shatter::{PaneShard, ShatterError, ShatterParams, Shattered, shatter};
+pub use shatter::{PaneShard, SPECK_AREA, ShatterError, ShatterParams, Shattered, shatter};
 
 /// The README's example, compiled and run as a doctest.
 #[cfg(all(doctest, feature = "triangulation"))]

@@ -40,7 +40,8 @@ pub struct UvRect {
 /// A triangle mesh of one shard. Vertex attributes are parallel arrays.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ShardMesh {
-    /// Positions in panel coordinates, metres.
+    /// Positions, metres: in panel coordinates as [`extrude`] makes them, in the shard frame
+    /// (origin at the centre of mass) in [`PaneShard::mesh`](crate::PaneShard::mesh).
     pub positions: Vec<DVec3>,
     /// Unit normals.
     pub normals: Vec<DVec3>,

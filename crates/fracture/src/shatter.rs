@@ -21,7 +21,10 @@ use alloc::vec::Vec;
 use core::fmt;
 
 use blast_core::BlastError;
+use blast_core::body::Pose;
+use blast_core::loading::BodyShape;
 use blast_core::mesh::{MassProperties, Mesh};
+use blast_core::panel::PanelGranularity;
 use glam::{DVec2, DVec3};
 
 use crate::arrangement::Fragment;
@@ -108,10 +111,10 @@ pub struct PaneShard {
     /// Counter-clockwise triangles indexing `fragment.polygon`.
     pub triangles: Vec<[u32; 3]>,
     /// The shard frame's origin, its centre of mass, in pane coordinates (metres; `z = 0`,
-    /// mid-thickness). For a rectangular pane centred on its pose, the shard's world position
-    /// is `pane_pose.transform_point(position − (width/2, height/2, 0))`.
+    /// mid-thickness). [`PaneShard::world_pose`] places it in the world.
     pub position: DVec3,
-    /// The render mesh in the shard frame: caps with normals ±z and UVs from
+    /// The render mesh in the shard frame (origin at the centre of mass, the pane's axes):
+    /// caps with normals ±z and UVs from
     /// [`ShatterParams::uv`], flat-shaded side walls (see [`extrude`]).
     pub mesh: ShardMesh,
     /// The closed prism in the shard frame (shared vertices, outward triangles): a collider or
@@ -120,6 +123,42 @@ pub struct PaneShard {
     /// Mass properties about the centre of mass, in the shard frame (`center_of_mass` is
     /// zero), validated by [`MassProperties::new`].
     pub mass: MassProperties,
+}
+
+/// Fragments smaller than this, m² (1 mm²), are glass dust: a speck at a crack's end on the
+/// outline can be a tenth of a micrometre across, and the blast on its broken sides,
+/// thousands of times its face, would fling it at hundreds of metres per second. Leave them
+/// out of a simulation ([`PaneShard::is_speck`]) and report their count and mass.
+pub const SPECK_AREA: f64 = 1e-6;
+
+impl PaneShard {
+    /// Whether this shard is glass dust: its fragment is smaller than [`SPECK_AREA`].
+    pub fn is_speck(&self) -> bool {
+        self.fragment.area < SPECK_AREA
+    }
+
+    /// The world pose of the shard's frame for a pane posed at `pane_pose` whose frame is
+    /// centred on `outline`'s bounding box (a rectangular pane centred on its pose, as
+    /// [`Pane`](crate::Pane) and blast-core's bodies have it; the pane's axes are the
+    /// outline's).
+    pub fn world_pose(&self, pane_pose: &Pose, outline: &Outline) -> Pose {
+        let (lo, hi) = outline.bounds();
+        let centre = 0.5 * (lo + hi);
+        let at = (self.position.truncate() - centre).extend(0.0);
+        Pose::new(pane_pose.transform_point(at), pane_pose.rotation)
+    }
+
+    /// The shape blast-core's loader takes for this shard: its [`prism`](Self::prism) as
+    /// panels, coplanar triangles merged, about its centre of mass (the frame's origin). A
+    /// shard clears the reflected pressure round its own edges, as a body of its own size
+    /// ([`BodyShape::front_half_size`] unset).
+    ///
+    /// # Errors
+    ///
+    /// As [`BodyShape::from_mesh`].
+    pub fn body_shape(&self) -> Result<BodyShape, BlastError> {
+        BodyShape::from_mesh(&self.prism, DVec3::ZERO, PanelGranularity::MERGE_COPLANAR)
+    }
 }
 
 /// A shattered pane: its crack pattern and one shard per fragment, in fragment order.

@@ -212,7 +212,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
 
 proptest! {
     // 48 cases keep the test at about two seconds in a debug build; set PROPTEST_CASES for a
-    // longer soak (e.g. `PROPTEST_CASES=5000 cargo test --release -p fracture --test invariants`).
+    // longer soak (e.g. `PROPTEST_CASES=5000 cargo test --release -p blastfx-fracture --test invariants`).
     #![proptest_config(ProptestConfig {
         cases: std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(48),
         max_shrink_iters: 64,

@@ -69,14 +69,13 @@ use std::path::{Path, PathBuf};
 
 use clap::builder::ArgPredicate;
 use fracture::blast_core::curves::{Burst, Charge};
-use fracture::coupling::{Material, Pane, pattern_crack_range};
-use fracture::stress::{BlastStressParams, StressGrid, blast_stress};
+use fracture::coupling::{ChargeFrame, FieldCoupling, Material, Pane, pattern_crack_range};
+use fracture::stress::StressGrid;
 use fracture::{ForkChoice, FractureParams, Outline, SteerParams};
 use glam::{DVec2, DVec3};
 
 use crate::error::BakeError;
 use crate::mesh_io::write_all_atomic;
-use crate::pattern::blast::{griffith_crack_length, steer_cells, steer_params, stress_cells};
 use crate::pattern::{Grown, LoadReport, PatternDrawing};
 
 /// The `--crack-length` value that asks for the Griffith length of the blast (its default with
@@ -209,14 +208,9 @@ struct Blast {
     crack_length_given: bool,
     /// `--origin` was given.
     origin_given: bool,
-    /// The stress grid's cells along x and y.
-    cells: (usize, usize),
-    /// `--steering`.
-    steering: f64,
-    /// `--spacing local`.
-    local_spacing: bool,
-    /// `--arrest on`.
-    arrest: bool,
+    /// The field coupling with `--steering`, `--spacing local|uniform`, `--arrest on|off`
+    /// and the pattern's grid.
+    coupling: FieldCoupling,
 }
 
 /// `text` as a finite number that `ok` accepts, or an error naming `arg` with `expected`.
@@ -251,7 +245,7 @@ fn point(arg: &str, text: &str, expected: &str) -> Result<DVec2, BakeError> {
 
 impl FractureArgs {
     /// `--load` and its options, checked; `None` without `--load`.
-    fn check_load(&self, width: f64, height: f64) -> Result<Option<Blast>, BakeError> {
+    fn check_load(&self, width: f64, height: f64, grid: u32) -> Result<Option<Blast>, BakeError> {
         const ONLY: &str = "a value only together with --load blast";
         let thickness = number(
             "--thickness",
@@ -341,10 +335,13 @@ impl FractureArgs {
             charge,
             crack_length_given: self.crack_length.trim() != GRIFFITH,
             origin_given: self.origin.is_some(),
-            cells: stress_cells(width, height),
-            steering,
-            local_spacing,
-            arrest,
+            coupling: FieldCoupling {
+                grid_resolution: grid,
+                steering,
+                local_spacing,
+                arrest,
+                ..FieldCoupling::DEFAULT
+            },
         }))
     }
 
@@ -359,18 +356,18 @@ impl FractureArgs {
             .ok()
             .filter(|g| (16..=65536).contains(g))
             .ok_or_else(|| BakeError::argument("--grid", &self.grid, "an integer in 16..=65536"))?;
-        let load = self.check_load(width, height)?;
+        let load = self.check_load(width, height, grid)?;
+        // The blast's crack length is clamped to [3 cells, half the shorter side] on the grid.
+        if load.is_some() && pattern_crack_range(width, height, grid).is_none() {
+            return Err(BakeError::argument(
+                "--grid",
+                &self.grid,
+                "at least 6 × the pane's aspect ratio (longer / shorter side) with --load",
+            ));
+        }
         let cell = width.max(height) / f64::from(grid);
         let crack_length = if load.is_some_and(|b| !b.crack_length_given) {
-            // Griffith's, clamped to [3 cells, half the shorter side] once the stress is known.
-            if pattern_crack_range(width, height, grid).is_none() {
-                return Err(BakeError::argument(
-                    "--grid",
-                    &self.grid,
-                    "at least 6 × the pane's aspect ratio (longer / shorter side) with --load \
-                     and no --crack-length",
-                ));
-            }
+            // Griffith's, once the stress is known.
             0.0
         } else {
             let expected = if load.is_some() {
@@ -496,11 +493,6 @@ impl FractureArgs {
             return self.grow_and_write(&c, &outline, None, None, out);
         };
         let t0 = std::time::Instant::now();
-        let params = BlastStressParams {
-            nx: blast.cells.0,
-            ny: blast.cells.1,
-            ..BlastStressParams::DEFAULT
-        };
         let refused = |e: &dyn std::fmt::Display| {
             BakeError::argument(
                 "--load",
@@ -508,21 +500,16 @@ impl FractureArgs {
                 &format!("a blast the stress model can evaluate on this pane ({e})"),
             )
         };
-        let stress = blast_stress(&blast.pane, &blast.charge, &params).map_err(|e| refused(&e))?;
+        let response = blast
+            .pane
+            .respond_to_blast(&[(blast.charge, 0.0)], ChargeFrame::Pane, &blast.coupling)
+            .map_err(|e| refused(&e))?;
         eprintln!(
             "fracture: stress field in {:.2} ms",
             t0.elapsed().as_secs_f64() * 1e3
         );
-        let grid = &stress.grid;
-        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        let peak = grid
-            .max_sigma1()
-            .filter(|_| finite(&grid.sigma1) && finite(&grid.sigma2) && finite(&grid.angle_deg));
-        let Some((sigma, i, j)) = peak else {
-            return Err(refused(&"a non-finite stress"));
-        };
+        let grid = &response.stress.grid;
         let material = blast.pane.material;
-        let holds = sigma < material.breaking_stress;
         let mpa = |s: f64| s * 1e-6;
         let blurb = format!(
             "{} kg TNT at {} m facing ({}, {}), peak sigma1 {:.3} MPa at ({}, {}) m, breaking stress {} MPa",
@@ -530,16 +517,16 @@ impl FractureArgs {
             blast.charge.position.z,
             blast.charge.position.x,
             blast.charge.position.y,
-            mpa(sigma),
-            grid.centre(i, j).x,
-            grid.centre(i, j).y,
+            mpa(response.peak_sigma1),
+            response.peak_at.x,
+            response.peak_at.y,
             mpa(material.breaking_stress)
         );
         let report = LoadReport {
-            holds,
+            holds: response.holds(),
             stress: grid,
         };
-        if holds {
+        let Some(breakage) = &response.breakage else {
             let drawing = PatternDrawing::whole(&outline);
             let files = self.files(&drawing, Some(&report))?;
             if files.is_empty() {
@@ -551,36 +538,18 @@ impl FractureArgs {
                 return Ok(());
             }
             return write_files(&files);
-        }
+        };
         if !blast.crack_length_given {
-            // Checked in `check`: the grid is fine enough for the range.
-            if let Some(a_c) = griffith_crack_length(
-                &material,
-                sigma,
-                c.width,
-                c.height,
-                c.params.grid_resolution,
-            ) {
-                c.params.crack_length = a_c;
-            }
+            c.params.crack_length = breakage.crack_length;
         }
         if !blast.origin_given {
-            c.params.origins = vec![grid.centre(i, j)];
+            c.params.origins.clone_from(&breakage.origins);
         }
-        let (sx, sy) = steer_cells(c.width, c.height);
-        let fine = stress.field.grid(sx, sy).map_err(|e| refused(&e))?;
-        let steer = steer_params(
-            &material,
-            sigma,
-            blast.steering,
-            blast.local_spacing,
-            blast.arrest,
-        );
         self.grow_and_write(
             &c,
             &outline,
             Some((&report, &blurb)),
-            Some((&fine, &steer)),
+            Some((&breakage.steer_field, &breakage.steer)),
             out,
         )
     }

@@ -136,7 +136,6 @@ fn bounds_size(pattern: &CrackPattern) -> DVec2 {
     DVec2::new(hi.x - lo.x, hi.y - lo.y)
 }
 
-pub mod blast;
 mod draw;
 
 /// A crack pattern with its fragments and their triangles, ready to be written: from

@@ -1,7 +1,7 @@
 //! From a blast-core charge to the stress field of a pane (see the [module docs](super)).
 //!
 //! Each cell of an `nx × ny` grid over the pane is loaded as
-//! [`pane_load`](crate::coupling::pane_load) loads its nearest point: at the cell centre, at
+//! [`pane_load`](crate::pane::pane_load) loads its nearest point: at the cell centre, at
 //! distance `R` from the charge and angle of incidence α (from the pane's normal),
 //!
 //! - **peak pressure** `P = C_r(α) P_s`, blast-core's Kingery–Bulmash `P_s(R)` and its
@@ -36,7 +36,7 @@ use glam::{DVec2, DVec3};
 use super::navier::{Plate, PlateStress, PressureGrid, SeriesTerms};
 use super::sdof::{LOAD_FACTOR, Sdof, SdofPeak};
 use super::{Principal, StressError, StressField, StressGrid, check_grid, positive};
-use crate::coupling::Pane;
+use crate::pane::Pane;
 use crate::math;
 
 /// The time shape of each cell's pulse.
@@ -268,7 +268,7 @@ pub fn blast_stress_posed(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::coupling::{Material, pane_load};
+    use crate::pane::{Material, pane_load};
     use blast_core::curves::Burst;
     use glam::DQuat;
 

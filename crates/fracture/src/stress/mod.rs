@@ -52,7 +52,7 @@
 //!
 //! [`blast_stress`] samples the Kingery–Bulmash blast of a blast-core
 //! [`Charge`](blast_core::curves::Charge) over the pane's grid, as
-//! [`pane_load`](crate::coupling::pane_load) does for one point: the reflected pressure
+//! [`pane_load`](crate::pane::pane_load) does for one point: the reflected pressure
 //! `C_r(α) P_s`, the impulse, the duration and the arrival time of every cell; runs the SDOF
 //! with the modal force of all the cells' pulses; and returns the static field of the peak
 //! pressure distribution scaled by the dynamic load factor `DLF = y_max / y_static`, where

@@ -9,7 +9,7 @@ use core::f64::consts::PI;
 use glam::DVec2;
 
 use super::{PlaneStress, Principal, StressError, StressField, StressGrid, check_grid, positive};
-use crate::coupling::Pane;
+use crate::pane::Pane;
 use crate::math;
 
 /// The most terms of [`SeriesTerms`] along one axis.
@@ -515,7 +515,7 @@ impl StressField for PlateStress {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::coupling::PLATE_BETA;
+    use crate::pane::PLATE_BETA;
     use alloc::string::ToString;
     use core::f64::consts::FRAC_PI_4;
 

@@ -23,7 +23,7 @@ use blast_core::pulse::Pulse;
 use super::navier::Plate;
 use super::sdof::Sdof;
 use super::{StressError, positive};
-use crate::coupling::Pane;
+use crate::pane::Pane;
 use crate::math;
 
 /// One point of the breakage threshold.
@@ -143,7 +143,7 @@ pub fn pressure_impulse_curve(pane: &Pane, points: usize) -> Result<Vec<PiPoint>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::coupling::Material;
+    use crate::pane::Material;
 
     fn pane() -> Pane {
         Pane {

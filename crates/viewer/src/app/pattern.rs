@@ -10,15 +10,17 @@
 //! ([`Material::GLASS`]), simply supported on its four edges, loaded by a free-air burst of TNT
 //! in front of it, as `bake fracture --load blast` has it:
 //!
-//! - its bending-stress field is [`blast_stress`] on a grid of 32 cells along the longer side
-//!   (the same number per metre along the shorter, at least 8);
+//! - the one call of the coupled mode, [`Pane::respond_to_blast`] with
+//!   [`FieldCoupling::DEFAULT`] (the sliders' steering, spacing and arrest): its
+//!   bending-stress field on a grid of 32 cells along the longer side (the same number per
+//!   metre along the shorter, at least 8);
 //! - the pane **holds** when the peak σ1 of that grid stays below the glass's breaking stress
 //!   (45 MPa): the view is the whole pane, one fragment and no cracks, and says so
 //!   ([`LoadView::holds_label`]);
 //! - otherwise it **breaks**: with [`BlastLoadSettings::crack_length_from_blast`] the crack
 //!   length is the Griffith length at the peak σ1 times the stress field's crack scale,
-//!   clamped to [3 grid cells, half the shorter side]
-//!   ([`bake::pattern::blast::griffith_crack_length`]), and the cracks start at the cell of the
+//!   clamped to [3 grid cells, half the shorter side] ([`Breakage::crack_length`]), and the
+//!   cracks start at the cell of the
 //!   peak σ1 (without it, the a_c slider and the clicked origins); the tips grow steered in
 //!   the field sampled on 128 cells along the longer side
 //!   ([`bake::pattern::Grown::new_steered`]), with the local crack length a_c·(σ1_peak/σ1)²
@@ -32,11 +34,10 @@
 
 use std::time::{Duration, Instant};
 
-use bake::pattern::blast::{griffith_crack_length, steer_cells, steer_params, stress_cells};
 use bake::pattern::{Grown, LoadReport, PatternDrawing};
 use blast_core::curves::{Burst, Charge};
-use fracture::coupling::{Material, Pane};
-use fracture::stress::{BlastStress, BlastStressParams, StressGrid, blast_stress};
+use fracture::coupling::{Breakage, ChargeFrame, FieldCoupling, Material, Pane};
+use fracture::stress::{BlastStress, StressGrid};
 use fracture::{ForkChoice, FractureParams, Outline};
 use glam::{DVec2, DVec3};
 
@@ -359,6 +360,8 @@ pub struct PatternView {
 /// A loaded pane's stress, evaluated.
 struct Loaded {
     stress: BlastStress,
+    /// How it breaks (`None` when it holds).
+    breakage: Option<Breakage>,
     peak: f64,
     peak_at: DVec2,
     holds: bool,
@@ -410,27 +413,23 @@ fn load_stress(s: &PatternSettings) -> Result<Option<Loaded>, String> {
         Burst::FreeAir,
     )
     .map_err(|e| refused(&e))?;
-    let (nx, ny) = stress_cells(s.width, s.height);
-    let params = BlastStressParams {
-        nx,
-        ny,
-        ..BlastStressParams::DEFAULT
+    let coupling = FieldCoupling {
+        grid_resolution: s.grid_resolution,
+        steering: l.steering,
+        local_spacing: l.local_spacing,
+        arrest: l.arrest,
+        ..FieldCoupling::DEFAULT
     };
-    let stress = blast_stress(&pane, &charge, &params).map_err(|e| refused(&e))?;
-    let grid = &stress.grid;
-    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-    let Some((peak, i, j)) = grid
-        .max_sigma1()
-        .filter(|_| finite(&grid.sigma1) && finite(&grid.sigma2) && finite(&grid.angle_deg))
-    else {
-        return Err(refused(&"the stress model gave a non-finite stress"));
-    };
+    let response = pane
+        .respond_to_blast(&[(charge, 0.0)], ChargeFrame::Pane, &coupling)
+        .map_err(|e| refused(&e))?;
     Ok(Some(Loaded {
-        peak,
-        peak_at: grid.centre(i, j),
-        holds: peak < pane.material.breaking_stress,
+        peak: response.peak_sigma1,
+        peak_at: response.peak_at,
+        holds: response.holds(),
         charge_at,
-        stress,
+        stress: response.stress,
+        breakage: response.breakage,
         started,
     }))
 }
@@ -451,41 +450,20 @@ fn grow_settings(s: &PatternSettings) -> Result<Growth, String> {
             load: None,
         });
     };
-    if load.holds {
+    let Some(breakage) = &load.breakage else {
         return Ok(Growth {
             outline,
             params,
             grown: None,
             load: Some(load),
         });
-    }
-    let material = Material::GLASS;
+    };
     if s.load.crack_length_from_blast {
-        params.crack_length =
-            griffith_crack_length(&material, load.peak, s.width, s.height, s.grid_resolution)
-                .ok_or_else(|| {
-                    format!(
-                        "grid resolution {}: a crack length from the blast needs at least 6 × \
-                         the pane's aspect ratio (longer / shorter side) cells",
-                        s.grid_resolution
-                    )
-                })?;
-        params.origins = vec![load.peak_at];
+        params.crack_length = breakage.crack_length;
+        params.origins.clone_from(&breakage.origins);
     }
-    let (nx, ny) = steer_cells(s.width, s.height);
-    let fine = load
-        .stress
-        .field
-        .grid(nx, ny)
-        .map_err(|e| format!("blast load: {e}"))?;
-    let steer = steer_params(
-        &material,
-        load.peak,
-        s.load.steering,
-        s.load.local_spacing,
-        s.load.arrest,
-    );
-    let grown = Grown::new_steered(&outline, &params, &fine, &steer).map_err(|e| e.to_string())?;
+    let (fine, steer) = (&breakage.steer_field, &breakage.steer);
+    let grown = Grown::new_steered(&outline, &params, fine, steer).map_err(|e| e.to_string())?;
     Ok(Growth {
         outline,
         params,
@@ -854,7 +832,7 @@ mod tests {
         // a_c and the origin come from the blast, as `bake fracture --load blast` has them:
         // the scaled Griffith length at the peak σ1, clamped to [3 grid cells, half the pane];
         // the peak σ1 of a centred charge is at the pane's centre, within a stress cell.
-        let griffith = fracture::coupling::CouplingParams::FIELD.crack_scale
+        let griffith = fracture::coupling::DEFAULT_FIELD_CRACK_SCALE
             * Material::GLASS.critical_crack_length(load.peak_sigma1);
         assert_eq!(p.crack_length, griffith.clamp(3.0 / 2048.0, 0.5));
         assert_ne!(p.crack_length, PatternSettings::default().crack_length);
