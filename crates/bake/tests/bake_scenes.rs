@@ -131,7 +131,7 @@ fn every_built_in_scene_bakes_to_a_file_an_independent_reader_accepts() {
         )
         .unwrap();
         if *name == "facade" {
-            // Issue 15's facade: at least 12 windows, 3,000 shards and 1,000 bricks.
+            // The facade: at least 12 windows, 3,000 shards and 1,000 bricks.
             let b = &report.baked;
             let panes = b.panes.iter().filter(|p| p.fragments > 1).count();
             let shards = b.bodies.iter().filter(|x| x.fragment).count();

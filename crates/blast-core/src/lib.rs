@@ -136,9 +136,15 @@
 extern crate alloc;
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
-compile_error!("blast-core needs either the `std` or the `libm` feature for float maths");
+compile_error!(
+    "blastfx-core (and blastfx-fracture, which uses its maths) needs either the `std` or the \
+     `libm` feature for float maths"
+);
 
-mod math;
+/// Float maths routed through `libm` or `std`: shared with blastfx-fracture, which routes the
+/// same way; not part of the API.
+#[doc(hidden)]
+pub mod math;
 
 pub mod body;
 pub mod curves;

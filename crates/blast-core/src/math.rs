@@ -74,6 +74,10 @@ mod imp {
         x.ceil()
     }
     #[inline]
+    pub fn round(x: f64) -> f64 {
+        x.round()
+    }
+    #[inline]
     pub fn hypot(x: f64, y: f64) -> f64 {
         x.hypot(y)
     }
@@ -144,6 +148,10 @@ mod imp {
     #[inline]
     pub fn ceil(x: f64) -> f64 {
         libm::ceil(x)
+    }
+    #[inline]
+    pub fn round(x: f64) -> f64 {
+        libm::round(x)
     }
     #[inline]
     pub fn hypot(x: f64, y: f64) -> f64 {

@@ -126,12 +126,11 @@
 
 extern crate alloc;
 
-#[cfg(not(any(feature = "std", feature = "libm")))]
-compile_error!("fracture needs either the `std` or the `libm` feature for float maths");
-
 mod engine;
 mod geom;
-mod math;
+// blast-core's float maths (libm or std, as the features say; its `compile_error!` fires when
+// neither is on, since both features forward to it).
+use blast_core::math;
 
 pub mod arrangement;
 pub mod convex;

@@ -277,7 +277,7 @@ fn the_app_draws_the_scene_through_the_paint_callback() {
     h.snapshot_options("app_blast_mode", &options());
 }
 
-/// Issue 16 §1: after Simulate, the plots show the pulses the loader integrated on the selected
+/// After Simulate, the plots show the pulses the loader integrated on the selected
 /// body (by default the first loaded shard): its net force and one panel's pressure, with the
 /// impulse it received.
 #[test]
@@ -303,7 +303,7 @@ fn the_pulse_plots_show_the_simulated_pulses() {
     h.snapshot_options("app_blast_pulses", &options());
 }
 
-/// Issue 16 §3: where the adapter refuses something, the renderer returns its reason as one
+/// Where the adapter refuses something, the renderer returns its reason as one
 /// line instead of letting wgpu's default error handler panic (what `create_texture` with view
 /// formats did on GL).
 #[test]
@@ -467,7 +467,7 @@ fn changed_fraction(a: &image::RgbaImage, b: &image::RgbaImage, mask: [u32; 2]) 
     changed as f64 / counted as f64
 }
 
-/// Issue 16 §4: the contact sheet shows what happened. The camera frames the moving shards,
+/// The contact sheet shows what happened. The camera frames the moving shards,
 /// not the static wall and the charge, so between the first and the last tile (the pane whole,
 /// then gone from its frame and its shards lying on the floor) a part of the picture changes.
 /// Framed on the whole rest scene, 0.14 % of a side tile and 0.35 % of a front tile changed.

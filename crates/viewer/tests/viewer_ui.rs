@@ -367,7 +367,7 @@ fn export_writes_the_pattern_with_the_bake_writers() {
     assert_eq!(v["fragments"].as_array().map(Vec::len), Some(n));
 }
 
-/// Issue 16 §3: when the adapter refuses something while drawing, the window says why in the 3D
+/// When the adapter refuses something while drawing, the window says why in the 3D
 /// view (and the view comes back when a new model draws).
 #[test]
 fn a_render_failure_is_shown_in_the_3d_view() {

@@ -8,6 +8,7 @@ use blast_core::curves::Charge;
 use glam::DVec2;
 
 use super::CouplingError;
+use crate::math;
 use crate::pane::Pane;
 use crate::params::{FractureParams, SteerParams};
 use crate::stress::{
@@ -95,7 +96,7 @@ impl FieldCoupling {
     pub fn stress_grid(&self, width: f64, height: f64) -> (usize, usize) {
         let long = self.stress_cells;
         let short = |s: f64, l: f64| {
-            ((long as f64 * s / l).round() as usize).clamp(STRESS_CELLS_SHORT_MIN, long)
+            (math::round(long as f64 * s / l) as usize).clamp(STRESS_CELLS_SHORT_MIN, long)
         };
         if width >= height {
             (long, short(height, width))
@@ -108,7 +109,7 @@ impl FieldCoupling {
     /// the longer side, as many per metre along the shorter (at least one).
     pub fn steer_grid(&self, width: f64, height: f64) -> (usize, usize) {
         let long = width.max(height);
-        let cells = |side: f64| ((self.steer_cells as f64 * side / long).ceil() as usize).max(1);
+        let cells = |side: f64| (math::ceil(self.steer_cells as f64 * side / long) as usize).max(1);
         (cells(width), cells(height))
     }
 
