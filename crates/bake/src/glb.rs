@@ -623,9 +623,7 @@ mod tests {
         assert_eq!(bytes, doc().to_glb().unwrap());
         // And the bytes every earlier version wrote: a digest committed from a run, so a change
         // in the writer's layout shows up here (update it when that is intended).
-        let digest = bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
-            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-        });
+        let digest = test_support::fnv1a(&bytes);
         println!("test document: FNV-1a digest {digest:#018x}");
         assert_eq!(digest, DOC_DIGEST);
     }

@@ -195,12 +195,7 @@ fn every_built_in_scene_bakes_to_a_file_an_independent_reader_accepts() {
     }
 }
 
-/// FNV-1a, 64 bit.
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
+use test_support::fnv1a;
 
 #[test]
 fn same_scene_and_seed_give_the_same_bytes() {

@@ -275,12 +275,8 @@ fn deterministic() {
     assert_eq!(bits, run());
     // And the same bits as every earlier run on any platform (the maths is libm's): a digest
     // committed from a run, so a change in the loader or the integrator shows up here.
-    let digest = bits
-        .iter()
-        .flat_map(|b| b.to_le_bytes())
-        .fold(0xcbf2_9ce4_8422_2325_u64, |h, byte| {
-            (h ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3)
-        });
+    let bytes: Vec<u8> = bits.iter().flat_map(|b| b.to_le_bytes()).collect();
+    let digest = test_support::fnv1a(&bytes);
     println!("deterministic: FNV-1a digest {digest:#018x}");
     assert_eq!(
         digest, DETERMINISTIC_DIGEST,

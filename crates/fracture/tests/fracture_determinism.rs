@@ -9,22 +9,20 @@
 
 use fracture::{ForkChoice, FractureParams, Fracturer, Outline};
 use glam::DVec2;
+use test_support::Fnv1a;
 
 /// FNV-1a, 64-bit: a tiny, fully specified hash (no std `Hasher`, whose output may change).
-struct Fnv(u64);
+struct Fnv(Fnv1a);
 
 impl Fnv {
     fn new() -> Self {
-        Self(0xcbf2_9ce4_8422_2325)
+        Self(Fnv1a::new())
     }
     fn bytes(&mut self, b: &[u8]) {
-        for &x in b {
-            self.0 ^= u64::from(x);
-            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
-        }
+        self.0.write(b);
     }
     fn f64(&mut self, v: f64) {
-        self.bytes(&v.to_bits().to_le_bytes());
+        self.0.write_f64(v);
     }
     fn point(&mut self, p: DVec2) {
         self.f64(p.x);
@@ -49,7 +47,7 @@ fn digest(params: &FractureParams, outline: &Outline) -> (u64, usize, usize) {
         h.f64(f.area);
         h.bytes(&f.round.to_le_bytes());
     }
-    (h.0, pattern.cracks().len(), fragments.len())
+    (h.0.finish(), pattern.cracks().len(), fragments.len())
 }
 
 #[test]
