@@ -409,3 +409,67 @@ fn fracture_branch_stopped_twice_grows_once_on_the_largest_pane() {
         Err(e) => assert!(!e.to_string().contains('\n'), "{e}"),
     }
 }
+
+/// The `fracture` target's hang (over 10 s under AddressSanitizer,
+/// `fuzz_inputs/fracture-crack-length-below-a-cell.bin`): a crack length of `f64::MIN_POSITIVE`
+/// (2.2e-308 m, the target's special 49) on a 1 m pane with a 207-cell grid, every edge
+/// wiggling each round, up to 3,919 edges. Every crack shared the origin's cell (the lengths
+/// were zero to rounding), so each new edge was tested against all the others. A crack length
+/// is now at least 1/64 of a grid cell, and the error says so and how to fix it.
+#[test]
+fn fracture_crack_length_below_a_cell_is_refused() {
+    use fracture::{
+        ForkChoice, FractureError, FractureParams, Fracturer, MIN_CRACK_PER_CELL, Outline,
+        ParamError,
+    };
+    let outline = Outline::rectangle(1.0, 1.0).expect("a 1 m pane");
+    let params = FractureParams {
+        crack_length: f64::MIN_POSITIVE,
+        origins: vec![],
+        direction_deg: None,
+        branch_angle_deg: 1.0,
+        angle_variation_deg: 1.0,
+        wiggle_probability: 1.0,
+        wiggle_angle_deg: 1.0,
+        fork_choice: ForkChoice::Random,
+        // 464 folded below 257 by the target; 28,527 below 4096.
+        grid_resolution: 464 % 257,
+        seed: 8_068_199_750_928_728_064,
+        max_edges: 28_527 % 4096,
+        max_rounds: 28_527 % 4096,
+    };
+    let e = Fracturer::new()
+        .grow(&outline, &params)
+        .expect_err("a crack length far below a cell");
+    let cell = 1.0 / 207.0;
+    assert_eq!(
+        e,
+        FractureError::Param(ParamError::CrackLengthBelowCell {
+            crack_length: f64::MIN_POSITIVE,
+            cell,
+            grid_resolution: 207,
+        })
+    );
+    let message = e.to_string();
+    assert!(
+        message.contains("crack_length") && message.contains("grid_resolution 207"),
+        "{message}"
+    );
+    assert!(!message.contains('\n'), "{message}");
+    // The shortest accepted length grows to its caps (about 0.3 s in a release build; the
+    // bound here is for a debug build on a busy machine).
+    let shortest = FractureParams {
+        crack_length: MIN_CRACK_PER_CELL * cell,
+        ..params
+    };
+    let started = std::time::Instant::now();
+    let pattern = Fracturer::new()
+        .grow(&outline, &shortest)
+        .expect("1/64 of a cell is accepted");
+    assert!(pattern.stats().edges <= shortest.max_edges);
+    assert!(
+        started.elapsed().as_secs_f64() < 60.0,
+        "{:?}",
+        started.elapsed()
+    );
+}

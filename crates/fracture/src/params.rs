@@ -32,7 +32,8 @@ pub enum ForkChoice {
 pub struct FractureParams {
     /// Critical crack length a_c in metres: the initial micro-crack's length, and how far every
     /// propagating edge grows between two forks. Smaller gives more, smaller fragments.
-    /// Must be finite and > 0. Default 0.02 m.
+    /// Must be finite and at least [`MIN_CRACK_PER_CELL`] (1/64) of a grid cell (the outline's
+    /// longer side over [`grid_resolution`](Self::grid_resolution)). Default 0.02 m.
     pub crack_length: f64,
     /// Crack origins in metres, one crack tree each; every origin must lie strictly inside the
     /// outline. Trees stop on each other's cracks. Empty (the default) means one origin at the
@@ -166,6 +167,15 @@ impl FractureParams {
             self.max_rounds >= 1,
             "at least 1",
         )?;
+        let (lo, hi) = outline.bounds();
+        let cell = (hi - lo).max_element() / f64::from(g);
+        if a < MIN_CRACK_PER_CELL * cell {
+            return Err(ParamError::CrackLengthBelowCell {
+                crack_length: a,
+                cell,
+                grid_resolution: g,
+            });
+        }
         let origins = if self.origins.is_empty() {
             alloc::vec![outline.centroid()]
         } else {
@@ -269,6 +279,10 @@ impl Default for SteerParams {
     }
 }
 
+/// The shortest crack length [`FractureParams::validate`] accepts, in grid cells (the cell is
+/// the outline's longer side over the grid resolution): 1/64.
+pub const MIN_CRACK_PER_CELL: f64 = 1.0 / 64.0;
+
 /// `Ok(())` when `ok`, else the [`ParamError::OutOfRange`] of `name`.
 fn range(
     name: &'static str,
@@ -299,6 +313,17 @@ pub enum ParamError {
         /// The accepted range, in words.
         expected: &'static str,
     },
+    /// The crack length is below [`MIN_CRACK_PER_CELL`] of a grid cell: so many cracks would
+    /// share a cell that the grid no longer narrows down which edges may meet, and growth
+    /// slows quadratically (far below, the lengths vanish under the snap distance).
+    CrackLengthBelowCell {
+        /// The crack length, m.
+        crack_length: f64,
+        /// The grid cell on this outline with this grid resolution, m.
+        cell: f64,
+        /// The grid resolution.
+        grid_resolution: u32,
+    },
     /// An origin lies on or outside the outline (or is not finite).
     OriginOutside {
         /// Its index in the origins list.
@@ -318,6 +343,15 @@ impl fmt::Display for ParamError {
             } => {
                 write!(f, "invalid {name} {value}: expected {expected}")
             }
+            Self::CrackLengthBelowCell {
+                crack_length,
+                cell,
+                grid_resolution,
+            } => write!(
+                f,
+                "invalid crack_length {crack_length:e}: expected at least 1/64 of a grid cell, {:e} m on this outline with grid_resolution {grid_resolution} (raise grid_resolution or the crack length)",
+                cell * MIN_CRACK_PER_CELL
+            ),
             Self::OriginOutside { index, origin } => write!(
                 f,
                 "origin {index} at ({}, {}) m is not strictly inside the outline: expected a point inside",
