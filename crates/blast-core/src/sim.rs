@@ -77,9 +77,9 @@ use crate::loading::{
 use crate::mesh::{MassProperties, Mesh};
 use crate::panel::{Panel, PanelGranularity};
 
-/// Parameters of a [`World`]. Plain data; see [`SimParams::DEFAULT`].
+/// Parameters of a [`World`]. Plain data (`SimParams { damping: 0.0, ..SimParams::DEFAULT }`);
+/// see [`SimParams::DEFAULT`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[non_exhaustive]
 pub struct SimParams {
     /// Gravity, m/s². Default `(0, −9.81, 0)` (Y up, as glTF).
     pub gravity: DVec3,

@@ -45,10 +45,11 @@ pub enum FrontModel {
 /// used to accept) made a step run for hours or forever.
 pub const MIN_FRONT_STEP: f64 = 1e-3;
 
-/// Parameters of the loading model. Plain data; [`LoadingParams::DEFAULT`] documents each
+/// Parameters of the loading model. Plain data, as every parameter struct of these crates: set
+/// fields with struct update syntax, `LoadingParams { clearing: false, ..LoadingParams::DEFAULT }`;
+/// [`LoadingParams::DEFAULT`] documents each
 /// default.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[non_exhaustive]
 pub struct LoadingParams {
     /// Front-face loading model. Default [`LoadingModel::Translatory`].
     pub model: LoadingModel,

@@ -25,7 +25,56 @@
 //! the surface flaws that start the fracture), which needs a fine grid; an animator can scale it
 //! before growing a pattern, keeping the pressure dependence.
 //!
-//! # From a charge
+//! # From charges to shards in an engine: [`Pane::respond_to_blast`]
+//!
+//! The coupling to use. It judges the pane by its whole bending-stress field under each
+//! charge, including the pane's dynamic response to the pulse ([`crate::stress`]), and answers
+//! either *holds* (with the peak σ1) or *breaks*, with the pattern's crack length, origins and
+//! the field the cracks steer in ([`Breakage`]). Its parameters are [`FieldCoupling`]'s, with
+//! their own crack scale: they cannot be mixed up with [`CouplingParams`]'. The path from
+//! there to blast-core's loader:
+//!
+//! ```
+//! # #[cfg(feature = "triangulation")]
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! use fracture::blast_core::body::Pose;
+//! use fracture::blast_core::curves::{Burst, Charge};
+//! use fracture::blast_core::loading::{BlastLoader, LoadingParams};
+//! use fracture::coupling::{ChargeFrame, FieldCoupling};
+//! use fracture::glam::{DQuat, DVec3};
+//! use fracture::{FractureParams, Fracturer, Material, Outline, Pane, ShatterParams};
+//!
+//! // A 1.1 m × 0.9 m, 6 mm window facing +z at 1.5 m height; 3 kg of TNT 3 m in front.
+//! let pane = Pane { width: 1.1, height: 0.9, thickness: 0.006, material: Material::GLASS };
+//! let pose = Pose::new(DVec3::new(0.0, 1.5, 0.0), DQuat::IDENTITY);
+//! let charge = Charge::new(DVec3::new(0.0, 1.5, 3.0), 3.0, Burst::FreeAir)?;
+//!
+//! let response =
+//!     pane.respond_to_blast(&[(charge, 0.0)], ChargeFrame::World(&pose), &FieldCoupling::DEFAULT)?;
+//! let breakage = response.breakage.expect("3 kg at 3 m breaks the window");
+//! // The pattern's shape (angles, wiggles, seed) is the caller's; size and starts the blast's.
+//! let params = breakage.params(&FractureParams { seed: 7, ..FractureParams::DEFAULT });
+//! let outline = Outline::rectangle(pane.width, pane.height)?;
+//! let slab = ShatterParams { thickness: pane.thickness, ..ShatterParams::DEFAULT };
+//! let shattered = Fracturer::new().shatter_steered(
+//!     &outline, &params, &slab, &breakage.steer_field, &breakage.steer,
+//! )?;
+//!
+//! // Each shard, but the dust, to the loader: its shape and its world pose from the pane's.
+//! let mut loader = BlastLoader::new(charge, LoadingParams::DEFAULT)?;
+//! let mut bodies = Vec::new();
+//! for shard in shattered.shards.iter().filter(|s| !s.is_speck()) {
+//!     let at = shard.world_pose(&pose, &outline);
+//!     bodies.push((loader.add_body(shard.body_shape()?, &at)?, shard.mass));
+//! }
+//! assert!(bodies.len() > 20);
+//! # Ok(())
+//! # }
+//! # #[cfg(not(feature = "triangulation"))]
+//! # fn main() {}
+//! ```
+//!
+//! # From a charge, at one point
 //!
 //! [`Pane::respond_to_charge`] runs the whole chain for a blast-core
 //! [`Charge`](blast_core::curves::Charge) and a pane posed in the world
