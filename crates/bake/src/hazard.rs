@@ -4,7 +4,7 @@
 //! Blast engineers rate a window by what its glass does in a test: the specimen is mounted in
 //! the front wall of a closed reaction structure, a charge goes off outside, and the rating
 //! follows from where the fragments land inside. This module builds that test as a scene
-//! ([`HazardTest::cubicle_toml`]), simulates it with the bake's own pipeline (the coupled
+//! ([`HazardTest::cubicle`]), simulates it with the bake's own pipeline (the coupled
 //! fracture of the pane, the blast loading, rigid-body contacts until everything rests; see
 //! [`crate::pipeline`]) and classifies the result ([`rate`]).
 //!
@@ -105,14 +105,18 @@
 //! spot (`rest_time_s` is then `null`); they are judged where they are.
 
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::PathBuf;
 
+use blast_core::body::Pose;
 use blast_core::explosive::Explosive;
 use glam::DVec3;
 
 use crate::error::BakeError;
 use crate::pipeline::{Baked, Overrides, simulate};
-use crate::scene::LoadedScene;
+use crate::scene::{
+    BurstSpec, ChargeSpec, Contacts, ExplosiveSpec, FractureSpec, GroundSpec, LoadedScene,
+    ObjectSpec, OutputSpec, Scene, ShapeSpec, SimulationSpec,
+};
 
 /// Height of the pane's lower edge (the sill) above the floor, m.
 pub const SILL_HEIGHT_M: f64 = 0.6;
@@ -193,21 +197,7 @@ pub struct HazardTest {
     pub seed: Option<u64>,
 }
 
-/// The scene's numbers in TOML: Rust's shortest round trip, always with a `.` or an
-/// exponent, so that TOML reads a float.
-fn toml_f64(x: f64) -> String {
-    format!("{x:?}")
-}
-
 impl HazardTest {
-    /// The explosive as a scene's `explosive` field: its key, or a custom factor.
-    fn explosive_toml(&self) -> String {
-        match self.explosive {
-            Explosive::Custom(f) => toml_f64(f),
-            e => format!("\"{}\"", e.key()),
-        }
-    }
-
     /// The explosive as the report names it: its key (`tnt`, `c4`), or a custom
     /// TNT-equivalence factor as a number in text (`"1.3"`).
     pub fn explosive_name(&self) -> String {
@@ -222,125 +212,147 @@ impl HazardTest {
         self.explosive.tnt_equivalent_mass(self.mass_kg)
     }
 
-    /// The test cubicle as scene TOML (see the [module docs](self#the-cubicle)); `bake --scene`
-    /// bakes it as it is.
-    pub fn cubicle_toml(&self) -> String {
+    /// The test cubicle as a scene (see the [module docs](self#the-cubicle)): the pane, the
+    /// charge, the fixed walls, the witness panel and the glazing stops, the floor, and the
+    /// simulation's settings.
+    pub fn cubicle(&self) -> Scene {
         let PaneSize {
             width: w,
             height: h,
             thickness: t,
         } = self.pane;
-        let f = toml_f64;
         let sill = SILL_HEIGHT_M;
+        let charge = ChargeSpec {
+            position: [0.0, sill + 0.5 * h, 0.5 * t + self.standoff_m],
+            mass: self.mass_kg,
+            explosive: match self.explosive {
+                Explosive::Custom(f) => ExplosiveSpec::Factor(f),
+                e => ExplosiveSpec::Name(e.key().into()),
+            },
+            burst: BurstSpec::FreeAir,
+            detonation_time: 0.0,
+        };
+        let pane = ObjectSpec {
+            name: "pane".into(),
+            shape: ShapeSpec::Pane {
+                width: w,
+                height: h,
+                thickness: t,
+            },
+            position: [0.0, sill + 0.5 * h, 0.0],
+            rotation_deg: [0.0; 3],
+            material: Some("glass".into()),
+            density: None,
+            fixed: false,
+            fracture: Some(FractureSpec::default_coupled()),
+            array: None,
+        };
+        let mut objects = vec![pane];
+        objects.extend(self.walls());
+        objects.extend(self.stops());
+        Scene {
+            name: SCENE_NAME.into(),
+            charges: vec![charge],
+            objects,
+            ground: Some(GroundSpec {
+                height: 0.0,
+                friction: 0.6,
+                restitution: 0.1,
+            }),
+            simulation: SimulationSpec {
+                contacts: Contacts::Full,
+                duration: Some(DURATION_S),
+                seed: self.seed.unwrap_or(1),
+                ..SimulationSpec::default()
+            },
+            output: OutputSpec {
+                fps: FPS,
+                ..OutputSpec::default()
+            },
+        }
+    }
+
+    /// The room's inner width and height, m.
+    fn room(&self) -> (f64, f64) {
+        (
+            MIN_ROOM_WIDTH_M.max(self.pane.width + 1.0),
+            MIN_ROOM_HEIGHT_M.max(SILL_HEIGHT_M + self.pane.height + 0.5),
+        )
+    }
+
+    /// The opening's half width and its bottom and top, m.
+    fn opening(&self) -> (f64, f64, f64) {
+        let c = EDGE_CLEARANCE_M;
+        let (w, h) = (self.pane.width, self.pane.height);
+        (0.5 * w + c, SILL_HEIGHT_M - c, SILL_HEIGHT_M + h + c)
+    }
+
+    /// The front wall round the opening, the side walls, the ceiling and the back wall (the
+    /// witness panel), all concrete but the panel's wood.
+    fn walls(&self) -> Vec<ObjectSpec> {
         let d = 0.5 * FRONT_WALL_DEPTH_M;
-        let room_w = MIN_ROOM_WIDTH_M.max(w + 1.0);
-        let room_h = MIN_ROOM_HEIGHT_M.max(sill + h + 0.5);
+        let (room_w, room_h) = self.room();
         let x_out = 0.5 * room_w + WALL_THICKNESS_M;
         let top = room_h + WALL_THICKNESS_M;
         let back = -WITNESS_DISTANCE_M;
-        let c = EDGE_CLEARANCE_M;
-        // The opening.
-        let (ox, oy0, oy1) = (0.5 * w + c, sill - c, sill + h + c);
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "# bake hazard: the GSA TS01 / ISO 16933 test cubicle (see bake::hazard).\n\
-             name = \"{SCENE_NAME}\"\n\n\
-             [[charges]]\n\
-             position = [0.0, {}, {}]\n\
-             mass = {}\n\
-             explosive = {}\n\
-             burst = \"free-air\"\n\n\
-             [[objects]]\n\
-             name = \"pane\"\n\
-             shape = {{ kind = \"pane\", width = {}, height = {}, thickness = {} }}\n\
-             position = [0.0, {}, 0.0]\n\
-             material = \"glass\"\n\
-             fracture = {{ mode = \"coupled\" }}\n",
-            f(sill + 0.5 * h),
-            f(0.5 * t + self.standoff_m),
-            f(self.mass_kg),
-            self.explosive_toml(),
-            f(w),
-            f(h),
-            f(t),
-            f(sill + 0.5 * h),
-        );
-        let mut boxed = |name: &str, lo: [f64; 3], hi: [f64; 3], material: &str| {
-            let centre = [0, 1, 2].map(|i| f(0.5 * (lo[i] + hi[i])));
-            let size = [0, 1, 2].map(|i| f(hi[i] - lo[i]));
-            let _ = writeln!(
-                s,
-                "[[objects]]\n\
-                 name = \"{name}\"\n\
-                 shape = {{ kind = \"box\", size = [{}] }}\n\
-                 position = [{}]\n\
-                 material = \"{material}\"\n\
-                 static = true\n",
-                size.join(", "),
-                centre.join(", "),
-            );
-        };
-        boxed("front-left", [-x_out, 0.0, -d], [-ox, top, d], "concrete");
-        boxed("front-right", [ox, 0.0, -d], [x_out, top, d], "concrete");
-        boxed("front-below", [-ox, 0.0, -d], [ox, oy0, d], "concrete");
-        boxed("front-above", [-ox, oy1, -d], [ox, top, d], "concrete");
         let side_back = back - WALL_THICKNESS_M;
-        boxed(
-            "side-left",
-            [-x_out, 0.0, side_back],
-            [-0.5 * room_w, top, -d],
-            "concrete",
-        );
-        boxed(
-            "side-right",
-            [0.5 * room_w, 0.0, side_back],
-            [x_out, top, -d],
-            "concrete",
-        );
-        boxed(
-            "ceiling",
-            [-0.5 * room_w, room_h, back],
-            [0.5 * room_w, top, -d],
-            "concrete",
-        );
-        boxed(
-            "witness-panel",
-            [-0.5 * room_w, 0.0, side_back],
-            [0.5 * room_w, room_h, back],
-            "wood",
-        );
-        // The glazing stops: from the opening's edge to BITE_M over the pane, on both faces.
+        let (ox, oy0, oy1) = self.opening();
+        let concrete = |name, lo, hi| fixed_box(name, lo, hi, "concrete");
+        vec![
+            concrete("front-left", [-x_out, 0.0, -d], [-ox, top, d]),
+            concrete("front-right", [ox, 0.0, -d], [x_out, top, d]),
+            concrete("front-below", [-ox, 0.0, -d], [ox, oy0, d]),
+            concrete("front-above", [-ox, oy1, -d], [ox, top, d]),
+            concrete(
+                "side-left",
+                [-x_out, 0.0, side_back],
+                [-0.5 * room_w, top, -d],
+            ),
+            concrete(
+                "side-right",
+                [0.5 * room_w, 0.0, side_back],
+                [x_out, top, -d],
+            ),
+            concrete(
+                "ceiling",
+                [-0.5 * room_w, room_h, back],
+                [0.5 * room_w, top, -d],
+            ),
+            fixed_box(
+                "witness-panel",
+                [-0.5 * room_w, 0.0, side_back],
+                [0.5 * room_w, room_h, back],
+                "wood",
+            ),
+        ]
+    }
+
+    /// The glazing stops: from the opening's edge to [`BITE_M`] over the pane, on both faces,
+    /// in steel.
+    fn stops(&self) -> Vec<ObjectSpec> {
+        let PaneSize {
+            width: w,
+            height: h,
+            thickness: t,
+        } = self.pane;
+        let sill = SILL_HEIGHT_M;
+        let (ox, oy0, oy1) = self.opening();
         let inner = BITE_M;
+        let mut out = Vec::new();
         for (face, z0, z1) in [
             ("outer", 0.5 * t, 0.5 * t + STOP_DEPTH_M),
             ("inner", -0.5 * t - STOP_DEPTH_M, -0.5 * t),
         ] {
             let (x0, x1) = (-0.5 * w + inner, 0.5 * w - inner);
             let (y0, y1) = (sill + inner, sill + h - inner);
-            let stop = |name: &str| format!("stop-{face}-{name}");
-            boxed(&stop("top"), [-ox, y1, z0], [ox, oy1, z1], "steel");
-            boxed(&stop("bottom"), [-ox, oy0, z0], [ox, y0, z1], "steel");
-            boxed(&stop("left"), [-ox, y0, z0], [x0, y1, z1], "steel");
-            boxed(&stop("right"), [x1, y0, z0], [ox, y1, z1], "steel");
+            let stop =
+                |name: &str, lo, hi| fixed_box(&format!("stop-{face}-{name}"), lo, hi, "steel");
+            out.push(stop("top", [-ox, y1, z0], [ox, oy1, z1]));
+            out.push(stop("bottom", [-ox, oy0, z0], [ox, y0, z1]));
+            out.push(stop("left", [-ox, y0, z0], [x0, y1, z1]));
+            out.push(stop("right", [x1, y0, z0], [ox, y1, z1]));
         }
-        let _ = write!(
-            s,
-            "[ground]\n\
-             height = 0.0\n\
-             friction = 0.6\n\
-             restitution = 0.1\n\n\
-             [simulation]\n\
-             contacts = \"full\"\n\
-             duration = {}\n\
-             seed = {}\n\n\
-             [output]\n\
-             fps = {}\n",
-            f(DURATION_S),
-            self.seed.unwrap_or(1),
-            f(FPS),
-        );
-        s
+        out
     }
 
     /// The cubicle as a checked scene.
@@ -349,11 +361,13 @@ impl HazardTest {
     /// A [`BakeError`] when the scene's checks refuse a value (an explosive factor that is not
     /// finite, a non-finite size).
     pub fn scene(&self) -> Result<LoadedScene, BakeError> {
-        Ok(LoadedScene::from_toml(
-            &self.cubicle_toml(),
-            "hazard test cubicle",
-            Path::new("."),
-        )?)
+        let scene = LoadedScene {
+            scene: self.cubicle(),
+            base_dir: PathBuf::from("."),
+            source: "hazard test cubicle".into(),
+        };
+        scene.check()?;
+        Ok(scene)
     }
 
     /// Builds the cubicle, simulates it until everything rests and rates it.
@@ -370,6 +384,23 @@ impl HazardTest {
         let baked = simulate(&scene, &overrides, |_| {})?;
         let report = rate(self, &baked);
         Ok((baked, report))
+    }
+}
+
+/// A fixed box of `material` from corner `lo` to corner `hi` (world axes, m).
+fn fixed_box(name: &str, lo: [f64; 3], hi: [f64; 3], material: &str) -> ObjectSpec {
+    ObjectSpec {
+        name: name.into(),
+        shape: ShapeSpec::Box {
+            size: [0, 1, 2].map(|i| hi[i] - lo[i]),
+        },
+        position: [0, 1, 2].map(|i| 0.5 * (lo[i] + hi[i])),
+        rotation_deg: [0.0; 3],
+        material: Some(material.into()),
+        density: None,
+        fixed: true,
+        fracture: None,
+        array: None,
     }
 }
 
@@ -475,20 +506,77 @@ pub struct HazardReport {
     pub rest_time_s: Option<f64>,
 }
 
-/// A shard's world-space points: its render mesh's vertices.
-fn local_points(baked: &Baked, mesh: usize) -> Vec<DVec3> {
-    baked.meshes.get(mesh).map_or_else(Vec::new, |m| {
-        m.vertices
+/// A shard's points (its render mesh's vertices, in its own frame) and the largest distance
+/// of one from its origin, m.
+struct ShardPoints {
+    points: Vec<DVec3>,
+    radius: f64,
+}
+
+impl ShardPoints {
+    fn of(baked: &Baked, mesh: usize) -> Self {
+        let points: Vec<DVec3> = baked.meshes.get(mesh).map_or_else(Vec::new, |m| {
+            m.vertices
+                .iter()
+                .map(|v| DVec3::from_array(v.position.map(f64::from)))
+                .collect()
+        });
+        let radius = points.iter().map(|p| p.length()).fold(0.0, f64::max);
+        Self { points, radius }
+    }
+
+    /// The depth into the room (−z) of the shard's farthest point at `pose`, m.
+    fn reach(&self, pose: &Pose) -> f64 {
+        self.points
             .iter()
-            .map(|v| DVec3::from_array(v.position.map(f64::from)))
-            .collect()
-    })
+            .map(|&p| -pose.transform_point(p).z)
+            .fold(-pose.position.z, f64::max)
+    }
+}
+
+/// The height of the shard's first witness hit over its `poses` (see the
+/// [module docs](self#what-is-measured)), m; `None` when it does not reach the panel.
+fn witness_hit(shard: &ShardPoints, poses: &[Pose]) -> Option<f64> {
+    // Depth into the room of the panel's face; a point's depth is −z.
+    let face = WITNESS_DISTANCE_M;
+    for (k, pose) in poses.iter().enumerate() {
+        let depth = -pose.position.z;
+        let previous = k.checked_sub(1).map(|j| -poses[j].position.z);
+        let step = previous.map_or(0.0, |p| depth - p);
+        if depth + shard.radius + step.max(0.0) < face - WITNESS_TOLERANCE_M {
+            continue;
+        }
+        let gap = face - shard.reach(pose);
+        let close = gap <= WITNESS_TOLERANCE_M;
+        // Moving towards the face fast enough to reach it before the next sample, and
+        // moving away at the next one: it bounced off the panel in between.
+        let bounced = step > 0.0
+            && gap < step
+            && poses
+                .get(k + 1)
+                .is_some_and(|next| -next.position.z < depth);
+        if close || bounced {
+            let mut height = pose.position.y;
+            // Past the face at this sample and short of it at the one before (a fast
+            // shard, or one that went through the panel): where it crossed the face.
+            if let Some(before) = k.checked_sub(1).map(|j| &poses[j])
+                && gap < 0.0
+            {
+                let gap_before = face - shard.reach(before);
+                if gap_before > 0.0 {
+                    let f = gap_before / (gap_before - gap);
+                    height = before.position.y + f * (pose.position.y - before.position.y);
+                }
+            }
+            return Some(height);
+        }
+    }
+    None
 }
 
 /// Rates a simulated cubicle (`baked` from [`HazardTest::run`], or [`simulate`] of
 /// [`HazardTest::scene`]) by the rules of the [module docs](self#what-is-measured).
 pub fn rate(test: &HazardTest, baked: &Baked) -> HazardReport {
-    let pane = test.pane;
     let pane_report = baked.panes.first();
     let breaks = pane_report.is_some_and(|p| p.crack_length.is_some());
     let dust = pane_report.map_or((0, 0.0), |p| p.specks);
@@ -496,7 +584,7 @@ pub fn rate(test: &HazardTest, baked: &Baked) -> HazardReport {
         condition: Condition::One,
         breaks,
         fragments: pane_report.map_or(1, |p| p.fragments),
-        glass_mass_kg: pane.mass(),
+        glass_mass_kg: test.pane.mass(),
         mass_within_1m_kg: dust.1,
         mass_1_to_3m_kg: 0.0,
         mass_beyond_3m_kg: 0.0,
@@ -509,72 +597,18 @@ pub fn rate(test: &HazardTest, baked: &Baked) -> HazardReport {
         witness_max_hit_height_m: None,
         rest_time_s: baked.contacts.as_ref().and_then(|c| c.rest_time),
     };
-    let half_wall = 0.5 * FRONT_WALL_DEPTH_M;
-    let c = EDGE_CLEARANCE_M;
-    let in_band = |p: DVec3| {
-        p.x.abs() <= 0.5 * pane.width + c
-            && p.y >= SILL_HEIGHT_M - c
-            && p.y <= SILL_HEIGHT_M + pane.height + c
-            && p.z.abs() <= half_wall
-    };
-    // Depth into the room of the panel's face; a point's depth is −z.
-    let face = WITNESS_DISTANCE_M;
     for body in baked.bodies.iter().filter(|b| !b.fixed) {
         let Some(rest) = body.poses.last() else {
             continue;
         };
-        let points = local_points(baked, body.mesh);
-        let radius = points.iter().map(|p| p.length()).fold(0.0, f64::max);
-        // The depth of the body's farthest point into the room at a pose.
-        let reach = |pose: &blast_core::body::Pose| {
-            points
-                .iter()
-                .map(|&p| -pose.transform_point(p).z)
-                .fold(-pose.position.z, f64::max)
-        };
+        let shard = ShardPoints::of(baked, body.mesh);
         if !breaks {
             // A pane that holds, in its stops: all the glass (its mesh's mass is ρ·W·H·T up
             // to rounding).
             report.mass_within_1m_kg = report.glass_mass_kg;
             continue;
         }
-        // Witness hits.
-        let mut hit: Option<f64> = None;
-        for (k, pose) in body.poses.iter().enumerate() {
-            let depth = -pose.position.z;
-            let previous = k.checked_sub(1).map(|j| -body.poses[j].position.z);
-            let step = previous.map_or(0.0, |p| depth - p);
-            if depth + radius + step.max(0.0) < face - WITNESS_TOLERANCE_M {
-                continue;
-            }
-            let gap = face - reach(pose);
-            let close = gap <= WITNESS_TOLERANCE_M;
-            // Moving towards the face fast enough to reach it before the next sample, and
-            // moving away at the next one: it bounced off the panel in between.
-            let bounced = step > 0.0
-                && gap < step
-                && body
-                    .poses
-                    .get(k + 1)
-                    .is_some_and(|next| -next.position.z < depth);
-            if close || bounced {
-                let mut height = pose.position.y;
-                // Past the face at this sample and short of it at the one before (a fast
-                // shard, or one that went through the panel): where it crossed the face.
-                if let Some(before) = k.checked_sub(1).map(|j| &body.poses[j])
-                    && gap < 0.0
-                {
-                    let gap_before = face - reach(before);
-                    if gap_before > 0.0 {
-                        let f = gap_before / (gap_before - gap);
-                        height = before.position.y + f * (pose.position.y - before.position.y);
-                    }
-                }
-                hit = Some(height);
-                break;
-            }
-        }
-        if let Some(height) = hit {
+        if let Some(height) = witness_hit(&shard, &body.poses) {
             report.witness_hits += 1;
             report.witness_max_hit_height_m = Some(
                 report
@@ -582,42 +616,61 @@ pub fn rate(test: &HazardTest, baked: &Baked) -> HazardReport {
                     .map_or(height, |h| h.max(height)),
             );
         }
+        report.land(&test.pane, &shard, rest, body.mass);
+    }
+    report.condition = report.condition();
+    report
+}
+
+impl HazardReport {
+    /// Counts a shard of `mass` kg resting at `rest`: retained, outside, or entered and landed
+    /// at its reach into the room.
+    fn land(&mut self, pane: &PaneSize, shard: &ShardPoints, rest: &Pose, mass: f64) {
+        let half_wall = 0.5 * FRONT_WALL_DEPTH_M;
+        let c = EDGE_CLEARANCE_M;
         let centre = rest.position;
-        if in_band(centre) {
-            report.retained += 1;
-            report.mass_within_1m_kg += body.mass;
+        let in_band = centre.x.abs() <= 0.5 * pane.width + c
+            && centre.y >= SILL_HEIGHT_M - c
+            && centre.y <= SILL_HEIGHT_M + pane.height + c
+            && centre.z.abs() <= half_wall;
+        if in_band {
+            self.retained += 1;
+            self.mass_within_1m_kg += mass;
         } else if centre.z > half_wall {
-            report.outside += 1;
-            report.mass_within_1m_kg += body.mass;
+            self.outside += 1;
+            self.mass_within_1m_kg += mass;
         } else {
-            report.entered += 1;
-            let distance = reach(rest).max(0.0);
-            report.max_landing_distance_m = report.max_landing_distance_m.max(distance);
+            self.entered += 1;
+            let distance = shard.reach(rest).max(0.0);
+            self.max_landing_distance_m = self.max_landing_distance_m.max(distance);
             if distance <= NEAR_DISTANCE_M {
-                report.mass_within_1m_kg += body.mass;
-            } else if distance < face - WITNESS_TOLERANCE_M {
-                report.mass_1_to_3m_kg += body.mass;
+                self.mass_within_1m_kg += mass;
+            } else if distance < WITNESS_DISTANCE_M - WITNESS_TOLERANCE_M {
+                self.mass_1_to_3m_kg += mass;
             } else {
-                report.mass_beyond_3m_kg += body.mass;
+                self.mass_beyond_3m_kg += mass;
             }
         }
     }
-    report.condition = if !breaks {
-        Condition::One
-    } else if let Some(h) = report.witness_max_hit_height_m {
-        if h > WITNESS_HEIGHT_M {
-            Condition::Five
+
+    /// The condition the counts give (see the [module docs](self#what-is-measured)).
+    fn condition(&self) -> Condition {
+        if !self.breaks {
+            Condition::One
+        } else if let Some(h) = self.witness_max_hit_height_m {
+            if h > WITNESS_HEIGHT_M {
+                Condition::Five
+            } else {
+                Condition::Four
+            }
+        } else if self.entered == 0 {
+            Condition::Two
+        } else if self.max_landing_distance_m <= NEAR_DISTANCE_M {
+            Condition::ThreeA
         } else {
-            Condition::Four
+            Condition::ThreeB
         }
-    } else if report.entered == 0 {
-        Condition::Two
-    } else if report.max_landing_distance_m <= NEAR_DISTANCE_M {
-        Condition::ThreeA
-    } else {
-        Condition::ThreeB
-    };
-    report
+    }
 }
 
 /// A JSON number: Rust's shortest round trip, `null` when not finite.
@@ -810,6 +863,141 @@ mod tests {
         );
     }
 
+    /// The object called `name`: its lower and upper corners (boxes) or its centre (the pane).
+    fn corners(scene: &Scene, name: &str) -> ([f64; 3], [f64; 3]) {
+        let o = scene.objects.iter().find(|o| o.name == name).unwrap();
+        let ShapeSpec::Box { size } = o.shape else {
+            return (o.position, o.position);
+        };
+        (
+            [0, 1, 2].map(|i| o.position[i] - 0.5 * size[i]),
+            [0, 1, 2].map(|i| o.position[i] + 0.5 * size[i]),
+        )
+    }
+
+    fn close(a: [f64; 3], b: [f64; 3]) -> bool {
+        a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12)
+    }
+
+    #[test]
+    fn the_cubicle_is_built_to_the_module_docs() {
+        // The default pane, 1.2 m × 1.5 m × 6 mm: the room is 3 m wide (the minimum) and
+        // 2.7 m high (the minimum: the pane's top is at 2.1 m); the walls are 0.2 m thick.
+        let s = test_of(PaneSize::DEFAULT).cubicle();
+        assert_eq!(s.objects.len(), 1 + 8 + 8);
+        let pane = &s.objects[0];
+        assert_eq!(pane.name, "pane");
+        assert_eq!(pane.position, [0.0, 0.6 + 0.75, 0.0]);
+        assert_eq!(pane.material.as_deref(), Some("glass"));
+        assert_eq!(pane.fracture, Some(FractureSpec::default_coupled()));
+        assert!(!pane.fixed);
+        // The front wall: 3.4 m wide, 2.9 m high, z from −0.1 to 0.1 m, round the opening
+        // (the pane's outline and 5 mm).
+        let (lo, hi) = corners(&s, "front-left");
+        assert!(
+            close(lo, [-1.7, 0.0, -0.1]) && close(hi, [-0.605, 2.9, 0.1]),
+            "{lo:?} {hi:?}"
+        );
+        let (lo, hi) = corners(&s, "front-above");
+        assert!(
+            close(lo, [-0.605, 2.105, -0.1]) && close(hi, [0.605, 2.9, 0.1]),
+            "{lo:?} {hi:?}"
+        );
+        let (lo, hi) = corners(&s, "front-below");
+        assert!(
+            close(lo, [-0.605, 0.0, -0.1]) && close(hi, [0.605, 0.595, 0.1]),
+            "{lo:?} {hi:?}"
+        );
+        // Its four parts cover the wall but the opening: 3.4 × 2.9 − 1.21 × 1.51 m².
+        let area: f64 = ["front-left", "front-right", "front-below", "front-above"]
+            .iter()
+            .map(|n| {
+                let (lo, hi) = corners(&s, n);
+                (hi[0] - lo[0]) * (hi[1] - lo[1])
+            })
+            .sum();
+        assert!((area - (3.4 * 2.9 - 1.21 * 1.51)).abs() < 1e-12, "{area}");
+        // The witness panel's face 3 m behind the glazing plane, across the room; the room
+        // closed by the side walls and the ceiling.
+        let (lo, hi) = corners(&s, "witness-panel");
+        assert!(
+            close(lo, [-1.5, 0.0, -3.2]) && close(hi, [1.5, 2.7, -3.0]),
+            "{lo:?} {hi:?}"
+        );
+        let (lo, hi) = corners(&s, "side-right");
+        assert!(
+            close(lo, [1.5, 0.0, -3.2]) && close(hi, [1.7, 2.9, -0.1]),
+            "{lo:?} {hi:?}"
+        );
+        let (lo, hi) = corners(&s, "ceiling");
+        assert!(
+            close(lo, [-1.5, 2.7, -3.0]) && close(hi, [1.5, 2.9, -0.1]),
+            "{lo:?} {hi:?}"
+        );
+        // The stops overlap the pane's edges by 10 mm and stand 10 mm proud of its faces.
+        let (lo, hi) = corners(&s, "stop-outer-top");
+        assert!(
+            close(lo, [-0.605, 2.09, 0.003]) && close(hi, [0.605, 2.105, 0.013]),
+            "{lo:?} {hi:?}"
+        );
+        let (lo, hi) = corners(&s, "stop-inner-left");
+        assert!(
+            close(lo, [-0.605, 0.61, -0.013]) && close(hi, [-0.59, 2.09, -0.003]),
+            "{lo:?} {hi:?}"
+        );
+        // Materials: concrete walls, a wooden witness panel, steel stops.
+        for o in &s.objects[1..] {
+            let want = match o.name.as_str() {
+                "witness-panel" => "wood",
+                n if n.starts_with("stop-") => "steel",
+                _ => "concrete",
+            };
+            assert_eq!(o.material.as_deref(), Some(want), "{}", o.name);
+            assert!(o.fixed && o.fracture.is_none(), "{}", o.name);
+        }
+    }
+
+    #[test]
+    fn the_room_grows_with_a_large_pane() {
+        // 2.5 m × 2.4 m: the room is the pane's width + 1 m wide and its top + 0.5 m high.
+        let s = test_of(PaneSize {
+            width: 2.5,
+            height: 2.4,
+            thickness: 0.01,
+        })
+        .cubicle();
+        let (lo, hi) = corners(&s, "witness-panel");
+        assert!(
+            close(lo, [-1.75, 0.0, -3.2]) && close(hi, [1.75, 3.5, -3.0]),
+            "{lo:?} {hi:?}"
+        );
+        assert!(test_of(PaneSize::DEFAULT).scene().is_ok());
+    }
+
+    #[test]
+    fn the_cubicles_settings_are_the_tests() {
+        let mut t = test_of(PaneSize::DEFAULT);
+        t.seed = Some(42);
+        t.explosive = "c4".parse().unwrap();
+        let s = t.cubicle();
+        let c = &s.charges[0];
+        assert_eq!(c.explosive, ExplosiveSpec::Name("c4".into()));
+        assert_eq!(
+            (c.mass, c.burst, c.detonation_time),
+            (1.0, BurstSpec::FreeAir, 0.0)
+        );
+        assert_eq!(s.ground, Some(GroundSpec::default()));
+        assert_eq!(s.simulation.contacts, Contacts::Full);
+        assert_eq!(s.simulation.duration, Some(DURATION_S));
+        assert_eq!(s.simulation.seed, 42);
+        assert_eq!(s.output.fps, FPS);
+        assert_eq!(test_of(PaneSize::DEFAULT).cubicle().simulation.seed, 1);
+        // A factor that is not finite is refused by the scene's checks.
+        t.explosive = Explosive::Custom(f64::INFINITY);
+        let e = t.scene().unwrap_err().to_string();
+        assert!(e.contains("charges[0].explosive"), "{e}");
+    }
+
     #[test]
     fn a_custom_factor_and_an_odd_pane_make_valid_scenes() {
         let mut t = test_of(PaneSize {
@@ -820,6 +1008,111 @@ mod tests {
         t.explosive = Explosive::Custom(1.3);
         let scene = t.scene().unwrap();
         assert_eq!(scene.scene.charges[0].tnt_mass().unwrap(), 1.3);
+    }
+
+    /// A point-like shard (no mesh) at these (y, z) samples.
+    fn path(samples: &[(f64, f64)]) -> Vec<Pose> {
+        samples
+            .iter()
+            .map(|&(y, z)| Pose::new(DVec3::new(0.0, y, z), glam::DQuat::IDENTITY))
+            .collect()
+    }
+
+    #[test]
+    fn witness_hits_near_through_and_bouncing_off_the_panel() {
+        let point = ShardPoints {
+            points: Vec::new(),
+            radius: 0.0,
+        };
+        // Never within 2 cm of the face at z = −3 m.
+        assert_eq!(
+            witness_hit(&point, &path(&[(1.0, -1.0), (0.9, -2.0), (0.8, -2.97)])),
+            None
+        );
+        // Within 2 cm at the third sample: the height there.
+        assert_eq!(
+            witness_hit(&point, &path(&[(1.0, -1.0), (0.9, -2.0), (0.8, -2.99)])),
+            Some(0.8)
+        );
+        // Past the face at the second sample, 0.1 m short of it at the first: where it
+        // crossed, half way.
+        let h = witness_hit(&point, &path(&[(1.2, -2.9), (1.0, -3.1)])).unwrap();
+        assert!((h - 1.1).abs() < 1e-12, "{h}");
+        // 0.1 m short after a 0.4 m step, and back at the next sample: it bounced.
+        let bounce = path(&[(1.0, -2.5), (0.7, -2.9), (0.6, -2.6)]);
+        assert_eq!(witness_hit(&point, &bounce), Some(0.7));
+        // The same without the way back is no hit.
+        assert_eq!(witness_hit(&point, &bounce[..2]), None);
+        // A shard's reach is its farthest point's: 0.5 m behind its centre, turned.
+        let rod = ShardPoints {
+            points: vec![DVec3::new(0.5, 0.0, 0.0), DVec3::new(-0.5, 0.0, 0.0)],
+            radius: 0.5,
+        };
+        let turned = Pose::new(
+            DVec3::new(0.0, 1.0, -2.0),
+            glam::DQuat::from_rotation_y(90f64.to_radians()),
+        );
+        assert!((rod.reach(&turned) - 2.5).abs() < 1e-12);
+        assert_eq!(witness_hit(&rod, &[turned]), None);
+        let closer = Pose::new(DVec3::new(0.0, 1.0, -2.49), turned.rotation);
+        assert_eq!(witness_hit(&rod, &[closer]), Some(1.0));
+    }
+
+    #[test]
+    fn landings_count_where_each_shard_rests() {
+        let mut report = rate(&test_of(PaneSize::DEFAULT), &empty_bake());
+        assert_eq!(report.condition, Condition::One);
+        report.breaks = true;
+        let point = ShardPoints {
+            points: Vec::new(),
+            radius: 0.0,
+        };
+        let at = |x: f64, y: f64, z: f64| Pose::new(DVec3::new(x, y, z), glam::DQuat::IDENTITY);
+        let pane = PaneSize::DEFAULT;
+        // In the opening band; outside, in front of the wall; 0.8 m, 2 m and 2.99 m in.
+        report.land(&pane, &point, &at(0.3, 1.0, 0.0), 1.0);
+        report.land(&pane, &point, &at(0.0, 0.0, 0.5), 2.0);
+        assert_eq!((report.retained, report.outside, report.entered), (1, 1, 0));
+        assert_eq!(report.condition(), Condition::Two);
+        report.land(&pane, &point, &at(0.0, 0.0, -0.8), 4.0);
+        assert_eq!(report.condition(), Condition::ThreeA);
+        report.land(&pane, &point, &at(0.0, 0.0, -2.0), 8.0);
+        assert_eq!(report.condition(), Condition::ThreeB);
+        report.land(&pane, &point, &at(0.0, 0.0, -2.99), 16.0);
+        assert_eq!(report.entered, 3);
+        assert_eq!(report.max_landing_distance_m, 2.99);
+        assert_eq!(
+            (
+                report.mass_within_1m_kg,
+                report.mass_1_to_3m_kg,
+                report.mass_beyond_3m_kg
+            ),
+            (7.0, 8.0, 16.0)
+        );
+        report.witness_max_hit_height_m = Some(0.6);
+        assert_eq!(report.condition(), Condition::Four);
+        report.witness_max_hit_height_m = Some(0.61);
+        assert_eq!(report.condition(), Condition::Five);
+    }
+
+    /// A bake of the cubicle with no bodies and no panes, as if nothing had been simulated.
+    fn empty_bake() -> Baked {
+        let scene = test_of(PaneSize::DEFAULT).scene().unwrap();
+        let charge =
+            blast_core::curves::Charge::new(DVec3::ZERO, 1.0, blast_core::curves::Burst::FreeAir)
+                .unwrap();
+        Baked {
+            scene,
+            times: vec![0.0],
+            bodies: Vec::new(),
+            meshes: Vec::new(),
+            materials: Vec::new(),
+            panes: Vec::new(),
+            world: blast_core::sim::World::new(charge, blast_core::sim::SimParams::DEFAULT)
+                .unwrap(),
+            timings: crate::Timings::default(),
+            contacts: None,
+        }
     }
 
     #[test]

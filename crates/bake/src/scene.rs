@@ -577,20 +577,7 @@ impl LoadedScene {
     /// A [`SceneError::Invalid`] naming the field, its value and the accepted range.
     pub fn check(&self) -> Result<(), SceneError> {
         let s = &self.scene;
-        let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
-        // The name becomes `<name>.glb` in the output directory: a plain file stem only.
-        let plain = !s.name.is_empty()
-            && !s.name.starts_with('.')
-            && s.name.chars().all(|c| {
-                !c.is_control()
-                    && !matches!(c, '/' | '\\' | ':' | '*' | '?' | '"' | '<' | '>' | '|')
-            });
-        if !plain {
-            return self.fail(format!(
-                "name must be a plain file name (no path separators, not starting with '.'), got {:?}",
-                s.name
-            ));
-        }
+        self.check_name()?;
         if s.charges.is_empty() {
             return self.fail("the scene needs at least one [[charges]] entry".into());
         }
@@ -598,34 +585,7 @@ impl LoadedScene {
             return self.fail("the scene needs at least one [[objects]] entry".into());
         }
         for (i, c) in s.charges.iter().enumerate() {
-            if !finite3(&c.position) {
-                return self.fail(format!(
-                    "charges[{i}].position must be finite, got {:?}",
-                    c.position
-                ));
-            }
-            if !(c.mass.is_finite() && c.mass > 0.0) {
-                return self.fail(format!(
-                    "charges[{i}].mass must be a finite number > 0 kg, got {}",
-                    c.mass
-                ));
-            }
-            if let ExplosiveSpec::Factor(f) = c.explosive
-                && !(f.is_finite() && f > 0.0)
-            {
-                return self.fail(format!(
-                    "charges[{i}].explosive factor must be > 0, got {f}"
-                ));
-            }
-            if let Err(e) = c.explosive() {
-                return self.fail(format!("charges[{i}].explosive: {e}"));
-            }
-            if !(c.detonation_time.is_finite() && c.detonation_time >= 0.0) {
-                return self.fail(format!(
-                    "charges[{i}].detonation_time must be a finite number ≥ 0 s, got {}",
-                    c.detonation_time
-                ));
-            }
+            self.check_charge(i, c)?;
         }
         let mut names = std::collections::BTreeSet::new();
         for (i, o) in s.objects.iter().enumerate() {
@@ -633,109 +593,204 @@ impl LoadedScene {
             if !names.insert(o.name.as_str()) {
                 return self.fail(format!("{at}: duplicate object name"));
             }
-            if !finite3(&o.position) || !finite3(&o.rotation_deg) {
-                return self.fail(format!("{at}: position and rotation_deg must be finite"));
+            self.check_object(&at, o)?;
+        }
+        self.check_time_steps(&s.simulation)?;
+        if let Some(g) = &s.ground {
+            self.check_ground(g)?;
+        }
+        self.check_motion(&s.simulation)?;
+        let fps = s.output.fps;
+        if !(fps.is_finite() && (1.0..=1000.0).contains(&fps)) {
+            return self.fail(format!("output.fps must be in [1, 1000], got {fps}"));
+        }
+        Ok(())
+    }
+
+    /// The name becomes `<name>.glb` in the output directory: a plain file stem only.
+    fn check_name(&self) -> Result<(), SceneError> {
+        let name = &self.scene.name;
+        let plain = !name.is_empty()
+            && !name.starts_with('.')
+            && name.chars().all(|c| {
+                !c.is_control()
+                    && !matches!(c, '/' | '\\' | ':' | '*' | '?' | '"' | '<' | '>' | '|')
+            });
+        if !plain {
+            return self.fail(format!(
+                "name must be a plain file name (no path separators, not starting with '.'), got {name:?}"
+            ));
+        }
+        Ok(())
+    }
+
+    /// `charges[i]`: a finite position, a mass > 0, an explosive blast-core knows, a
+    /// detonation time ≥ 0.
+    fn check_charge(&self, i: usize, c: &ChargeSpec) -> Result<(), SceneError> {
+        if !finite3(&c.position) {
+            return self.fail(format!(
+                "charges[{i}].position must be finite, got {:?}",
+                c.position
+            ));
+        }
+        if !(c.mass.is_finite() && c.mass > 0.0) {
+            return self.fail(format!(
+                "charges[{i}].mass must be a finite number > 0 kg, got {}",
+                c.mass
+            ));
+        }
+        if let ExplosiveSpec::Factor(f) = c.explosive
+            && !(f.is_finite() && f > 0.0)
+        {
+            return self.fail(format!(
+                "charges[{i}].explosive factor must be > 0, got {f}"
+            ));
+        }
+        if let Err(e) = c.explosive() {
+            return self.fail(format!("charges[{i}].explosive: {e}"));
+        }
+        if !(c.detonation_time.is_finite() && c.detonation_time >= 0.0) {
+            return self.fail(format!(
+                "charges[{i}].detonation_time must be a finite number ≥ 0 s, got {}",
+                c.detonation_time
+            ));
+        }
+        Ok(())
+    }
+
+    /// One object, `at` naming it: a finite pose, a density > 0, its shape, its array and its
+    /// fracture.
+    fn check_object(&self, at: &str, o: &ObjectSpec) -> Result<(), SceneError> {
+        if !finite3(&o.position) || !finite3(&o.rotation_deg) {
+            return self.fail(format!("{at}: position and rotation_deg must be finite"));
+        }
+        if let Some(d) = o.density
+            && !(d.is_finite() && d > 0.0)
+        {
+            return self.fail(format!(
+                "{at}: density must be a finite number > 0 kg/m^3, got {d}"
+            ));
+        }
+        self.check_shape(at, &o.shape)?;
+        if let Some(a) = &o.array {
+            self.check_array(at, a)?;
+        }
+        if o.fracture.is_some() && !matches!(o.shape, ShapeSpec::Pane { .. }) {
+            return self.fail(format!(
+                "{at}: only panes can fracture (shape.kind = \"pane\")"
+            ));
+        }
+        if let Some(f) = &o.fracture {
+            self.check_fracture(at, f)?;
+        }
+        Ok(())
+    }
+
+    /// An object's shape: sizes finite and > 0 m, a glTF scale > 0.
+    fn check_shape(&self, at: &str, shape: &ShapeSpec) -> Result<(), SceneError> {
+        let positive = |what: &str, v: f64| -> Result<(), SceneError> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                self.fail(format!(
+                    "{at}: {what} must be a finite number > 0 m, got {v}"
+                ))
             }
-            if let Some(d) = o.density
-                && !(d.is_finite() && d > 0.0)
-            {
-                return self.fail(format!(
-                    "{at}: density must be a finite number > 0 kg/m^3, got {d}"
-                ));
-            }
-            let positive = |what: &str, v: f64| -> Result<(), SceneError> {
-                if v.is_finite() && v > 0.0 {
-                    Ok(())
-                } else {
-                    self.fail(format!(
-                        "{at}: {what} must be a finite number > 0 m, got {v}"
-                    ))
-                }
-            };
-            match &o.shape {
-                ShapeSpec::Box { size } => {
-                    for v in size {
-                        positive("shape.size", *v)?;
-                    }
-                }
-                ShapeSpec::Pane {
-                    width,
-                    height,
-                    thickness,
-                } => {
-                    positive("shape.width", *width)?;
-                    positive("shape.height", *height)?;
-                    positive("shape.thickness", *thickness)?;
-                }
-                ShapeSpec::Gltf { scale, .. } => {
-                    if !(scale.is_finite() && *scale > 0.0) {
-                        return self.fail(format!("{at}: shape.scale must be > 0, got {scale}"));
-                    }
+        };
+        match shape {
+            ShapeSpec::Box { size } => {
+                for v in size {
+                    positive("shape.size", *v)?;
                 }
             }
-            if let Some(a) = &o.array {
-                if a.count.iter().any(|&c| !(1..=1000).contains(&c)) {
-                    return self.fail(format!(
-                        "{at}: array.count entries must be in [1, 1000], got {:?}",
-                        a.count
-                    ));
-                }
-                if a.spacing.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-                    return self.fail(format!(
-                        "{at}: array.spacing entries must be finite numbers > 0 m, got {:?}",
-                        a.spacing
-                    ));
-                }
+            ShapeSpec::Pane {
+                width,
+                height,
+                thickness,
+            } => {
+                positive("shape.width", *width)?;
+                positive("shape.height", *height)?;
+                positive("shape.thickness", *thickness)?;
             }
-            if o.fracture.is_some() && !matches!(o.shape, ShapeSpec::Pane { .. }) {
-                return self.fail(format!(
-                    "{at}: only panes can fracture (shape.kind = \"pane\")"
-                ));
-            }
-            if let Some(f) = &o.fracture {
-                match f {
-                    FractureSpec::Coupled { crack_scale, .. }
-                        if !(crack_scale.is_finite() && *crack_scale > 0.0) =>
-                    {
-                        return self.fail(format!("{at}: fracture.crack_scale must be a finite number > 0, got {crack_scale}"));
-                    }
-                    FractureSpec::Coupled { steering, .. } if !(0.0..=1.0).contains(steering) => {
-                        return self.fail(format!(
-                            "{at}: fracture.steering must be in [0, 1], got {steering}"
-                        ));
-                    }
-                    FractureSpec::Manual { crack_length, .. }
-                        if !(crack_length.is_finite() && *crack_length > 0.0) =>
-                    {
-                        return self.fail(format!("{at}: fracture.crack_length must be a finite number > 0 m, got {crack_length}"));
-                    }
-                    _ => {}
-                }
-                let (b, v, p, w) = f.pattern_shape().map_or((35.0, 0.0, 0.0, 0.0), |s| {
-                    (
-                        s.branch_angle_deg,
-                        s.angle_variation_deg,
-                        s.wiggle_probability,
-                        s.wiggle_angle_deg,
-                    )
-                });
-                if !(b.is_finite() && b > 0.0 && b < 180.0) {
-                    return self.fail(format!(
-                        "{at}: fracture.branch_angle_deg must be in (0, 180), got {b}"
-                    ));
-                }
-                let angle_ok = |x: f64| (0.0..=180.0).contains(&x);
-                if !angle_ok(v) || !angle_ok(w) {
-                    return self.fail(format!("{at}: fracture angle variation and wiggle angle must be in [0, 180] degrees"));
-                }
-                if !(p.is_finite() && (0.0..=1.0).contains(&p)) {
-                    return self.fail(format!(
-                        "{at}: fracture.wiggle_probability must be in [0, 1], got {p}"
-                    ));
+            ShapeSpec::Gltf { scale, .. } => {
+                if !(scale.is_finite() && *scale > 0.0) {
+                    return self.fail(format!("{at}: shape.scale must be > 0, got {scale}"));
                 }
             }
         }
-        let sim = &s.simulation;
+        Ok(())
+    }
+
+    /// An object's array: 1 to 1000 columns and rows, spacings finite and > 0 m.
+    fn check_array(&self, at: &str, a: &ArraySpec) -> Result<(), SceneError> {
+        if a.count.iter().any(|&c| !(1..=1000).contains(&c)) {
+            return self.fail(format!(
+                "{at}: array.count entries must be in [1, 1000], got {:?}",
+                a.count
+            ));
+        }
+        if a.spacing.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+            return self.fail(format!(
+                "{at}: array.spacing entries must be finite numbers > 0 m, got {:?}",
+                a.spacing
+            ));
+        }
+        Ok(())
+    }
+
+    /// A pane's fracture: the mode's own fields, then the pattern's angles and wiggle.
+    fn check_fracture(&self, at: &str, f: &FractureSpec) -> Result<(), SceneError> {
+        match f {
+            FractureSpec::Coupled { crack_scale, .. }
+                if !(crack_scale.is_finite() && *crack_scale > 0.0) =>
+            {
+                return self.fail(format!(
+                    "{at}: fracture.crack_scale must be a finite number > 0, got {crack_scale}"
+                ));
+            }
+            FractureSpec::Coupled { steering, .. } if !(0.0..=1.0).contains(steering) => {
+                return self.fail(format!(
+                    "{at}: fracture.steering must be in [0, 1], got {steering}"
+                ));
+            }
+            FractureSpec::Manual { crack_length, .. }
+                if !(crack_length.is_finite() && *crack_length > 0.0) =>
+            {
+                return self.fail(format!(
+                    "{at}: fracture.crack_length must be a finite number > 0 m, got {crack_length}"
+                ));
+            }
+            _ => {}
+        }
+        let (b, v, p, w) = f.pattern_shape().map_or((35.0, 0.0, 0.0, 0.0), |s| {
+            (
+                s.branch_angle_deg,
+                s.angle_variation_deg,
+                s.wiggle_probability,
+                s.wiggle_angle_deg,
+            )
+        });
+        if !(b.is_finite() && b > 0.0 && b < 180.0) {
+            return self.fail(format!(
+                "{at}: fracture.branch_angle_deg must be in (0, 180), got {b}"
+            ));
+        }
+        let angle_ok = |x: f64| (0.0..=180.0).contains(&x);
+        if !angle_ok(v) || !angle_ok(w) {
+            return self.fail(format!(
+                "{at}: fracture angle variation and wiggle angle must be in [0, 180] degrees"
+            ));
+        }
+        if !(p.is_finite() && (0.0..=1.0).contains(&p)) {
+            return self.fail(format!(
+                "{at}: fracture.wiggle_probability must be in [0, 1], got {p}"
+            ));
+        }
+        Ok(())
+    }
+
+    /// The time steps: each finite and > 0 s, and the contact step in [dt, 0.02] s.
+    fn check_time_steps(&self, sim: &SimulationSpec) -> Result<(), SceneError> {
         for (what, v) in [
             ("simulation.dt", sim.dt),
             ("simulation.ballistic_dt", sim.ballistic_dt),
@@ -752,31 +807,41 @@ impl LoadedScene {
                 sim.contact_dt
             ));
         }
-        if let Some(g) = &s.ground {
-            if !g.height.is_finite() {
-                return self.fail(format!("ground.height must be finite, got {}", g.height));
-            }
-            if !(0.0..=2.0).contains(&g.friction) {
+        Ok(())
+    }
+
+    /// The ground: a finite height, friction in [0, 2], restitution in [0, 1], every charge
+    /// above it.
+    fn check_ground(&self, g: &GroundSpec) -> Result<(), SceneError> {
+        if !g.height.is_finite() {
+            return self.fail(format!("ground.height must be finite, got {}", g.height));
+        }
+        if !(0.0..=2.0).contains(&g.friction) {
+            return self.fail(format!(
+                "ground.friction must be in [0, 2], got {}",
+                g.friction
+            ));
+        }
+        if !(0.0..=1.0).contains(&g.restitution) {
+            return self.fail(format!(
+                "ground.restitution must be in [0, 1], got {}",
+                g.restitution
+            ));
+        }
+        for (i, c) in self.scene.charges.iter().enumerate() {
+            if c.position[1] < g.height {
                 return self.fail(format!(
-                    "ground.friction must be in [0, 2], got {}",
-                    g.friction
+                    "charges[{i}] is below the ground: position y = {} m, ground.height = {} m",
+                    c.position[1], g.height
                 ));
-            }
-            if !(0.0..=1.0).contains(&g.restitution) {
-                return self.fail(format!(
-                    "ground.restitution must be in [0, 1], got {}",
-                    g.restitution
-                ));
-            }
-            for (i, c) in s.charges.iter().enumerate() {
-                if c.position[1] < g.height {
-                    return self.fail(format!(
-                        "charges[{i}] is below the ground: position y = {} m, ground.height = {} m",
-                        c.position[1], g.height
-                    ));
-                }
             }
         }
+        Ok(())
+    }
+
+    /// What moves the bodies: the loading step no longer than the ballistic one, finite
+    /// gravity, air density and damping finite and ≥ 0.
+    fn check_motion(&self, sim: &SimulationSpec) -> Result<(), SceneError> {
         if sim.dt > sim.ballistic_dt {
             return self.fail(format!(
                 "simulation.dt ({}) must not exceed simulation.ballistic_dt ({})",
@@ -798,12 +863,13 @@ impl LoadedScene {
                 sim.damping
             ));
         }
-        let fps = s.output.fps;
-        if !(fps.is_finite() && (1.0..=1000.0).contains(&fps)) {
-            return self.fail(format!("output.fps must be in [1, 1000], got {fps}"));
-        }
         Ok(())
     }
+}
+
+/// Whether every coordinate is finite.
+fn finite3(v: &[f64; 3]) -> bool {
+    v.iter().all(|x| x.is_finite())
 }
 
 /// The first line of a (possibly multi-line) parser message, trimmed.
@@ -905,6 +971,402 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("missing/file.toml"), "{e}");
+    }
+
+    /// A valid scene built in code: a charge, a pane, an array of boxes and a glTF mesh, on
+    /// the ground.
+    fn valid() -> LoadedScene {
+        let object = |name: &str, shape: ShapeSpec| ObjectSpec {
+            name: name.into(),
+            shape,
+            position: [0.0, 1.0, 0.0],
+            rotation_deg: [0.0; 3],
+            material: None,
+            density: None,
+            fixed: false,
+            fracture: None,
+            array: None,
+        };
+        let mut pane = object(
+            "pane",
+            ShapeSpec::Pane {
+                width: 1.0,
+                height: 1.0,
+                thickness: 0.006,
+            },
+        );
+        pane.fracture = Some(FractureSpec::default_coupled());
+        let mut bricks = object(
+            "bricks",
+            ShapeSpec::Box {
+                size: [0.2, 0.1, 0.1],
+            },
+        );
+        bricks.array = Some(ArraySpec {
+            count: [4, 3],
+            spacing: [0.25, 0.125],
+            running_bond: true,
+        });
+        let mesh = object(
+            "statue",
+            ShapeSpec::Gltf {
+                path: "statue.glb".into(),
+                scale: 1.0,
+            },
+        );
+        LoadedScene {
+            scene: Scene {
+                name: "valid".into(),
+                charges: vec![ChargeSpec {
+                    position: [0.0, 1.0, 3.0],
+                    mass: 1.0,
+                    explosive: default_explosive(),
+                    burst: BurstSpec::FreeAir,
+                    detonation_time: 0.0,
+                }],
+                objects: vec![pane, bricks, mesh],
+                ground: Some(GroundSpec::default()),
+                simulation: SimulationSpec::default(),
+                output: OutputSpec::default(),
+            },
+            base_dir: PathBuf::from("."),
+            source: "code".into(),
+        }
+    }
+
+    type Change = fn(&mut Scene);
+
+    /// The pane's coupled fields, to change one.
+    fn coupled(s: &mut Scene) -> (&mut f64, &mut f64, &mut f64, &mut f64, &mut f64, &mut f64) {
+        match s.objects[0].fracture.as_mut() {
+            Some(FractureSpec::Coupled {
+                branch_angle_deg,
+                angle_variation_deg,
+                wiggle_probability,
+                wiggle_angle_deg,
+                crack_scale,
+                steering,
+                ..
+            }) => (
+                branch_angle_deg,
+                angle_variation_deg,
+                wiggle_probability,
+                wiggle_angle_deg,
+                crack_scale,
+                steering,
+            ),
+            _ => unreachable!(),
+        }
+    }
+
+    /// Every bad value, the field its message must name and the accepted range it must give.
+    const BAD: &[(Change, &str, &str)] = &[
+        (|s| s.name = "../up".into(), "name", "plain file name"),
+        (|s| s.charges.clear(), "[[charges]]", "at least one"),
+        (|s| s.objects.clear(), "[[objects]]", "at least one"),
+        (
+            |s| s.charges[0].position[2] = f64::NAN,
+            "charges[0].position",
+            "finite",
+        ),
+        (|s| s.charges[0].mass = 0.0, "charges[0].mass", "> 0 kg"),
+        (
+            |s| s.charges[0].mass = f64::INFINITY,
+            "charges[0].mass",
+            "> 0 kg",
+        ),
+        (
+            |s| s.charges[0].explosive = ExplosiveSpec::Factor(-1.0),
+            "charges[0].explosive",
+            "> 0",
+        ),
+        (
+            |s| s.charges[0].explosive = ExplosiveSpec::Name("cheese".into()),
+            "charges[0].explosive",
+            "cheese",
+        ),
+        (
+            |s| s.charges[0].detonation_time = -1e-3,
+            "charges[0].detonation_time",
+            "≥ 0 s",
+        ),
+        (
+            |s| s.objects[2].name = "pane".into(),
+            "objects[2] ('pane')",
+            "duplicate object name",
+        ),
+        (
+            |s| s.objects[0].position[0] = f64::INFINITY,
+            "position and rotation_deg",
+            "finite",
+        ),
+        (
+            |s| s.objects[0].rotation_deg[1] = f64::NAN,
+            "position and rotation_deg",
+            "finite",
+        ),
+        (
+            |s| s.objects[1].density = Some(0.0),
+            "objects[1] ('bricks'): density",
+            "> 0 kg/m^3",
+        ),
+        (
+            |s| {
+                s.objects[1].shape = ShapeSpec::Box {
+                    size: [0.2, -0.1, 0.1],
+                }
+            },
+            "shape.size",
+            "> 0 m",
+        ),
+        (
+            |s| {
+                s.objects[0].shape = ShapeSpec::Pane {
+                    width: 0.0,
+                    height: 1.0,
+                    thickness: 0.006,
+                }
+            },
+            "shape.width",
+            "> 0 m",
+        ),
+        (
+            |s| {
+                s.objects[0].shape = ShapeSpec::Pane {
+                    width: 1.0,
+                    height: f64::NAN,
+                    thickness: 0.006,
+                }
+            },
+            "shape.height",
+            "> 0 m",
+        ),
+        (
+            |s| {
+                s.objects[0].shape = ShapeSpec::Pane {
+                    width: 1.0,
+                    height: 1.0,
+                    thickness: f64::INFINITY,
+                }
+            },
+            "shape.thickness",
+            "> 0 m",
+        ),
+        (
+            |s| {
+                s.objects[2].shape = ShapeSpec::Gltf {
+                    path: "statue.glb".into(),
+                    scale: 0.0,
+                }
+            },
+            "shape.scale",
+            "> 0",
+        ),
+        (
+            |s| s.objects[1].array.as_mut().unwrap().count = [0, 3],
+            "array.count",
+            "[1, 1000]",
+        ),
+        (
+            |s| s.objects[1].array.as_mut().unwrap().count = [4, 1001],
+            "array.count",
+            "[1, 1000]",
+        ),
+        (
+            |s| s.objects[1].array.as_mut().unwrap().spacing = [0.25, -0.1],
+            "array.spacing",
+            "> 0 m",
+        ),
+        (
+            |s| s.objects[1].fracture = Some(FractureSpec::None),
+            "objects[1] ('bricks')",
+            "only panes can fracture",
+        ),
+        (|s| *coupled(s).4 = 0.0, "fracture.crack_scale", "> 0"),
+        (|s| *coupled(s).5 = 1.5, "fracture.steering", "[0, 1]"),
+        (|s| *coupled(s).5 = -0.1, "fracture.steering", "[0, 1]"),
+        (
+            |s| *coupled(s).0 = 180.0,
+            "fracture.branch_angle_deg",
+            "(0, 180)",
+        ),
+        (
+            |s| *coupled(s).0 = 0.0,
+            "fracture.branch_angle_deg",
+            "(0, 180)",
+        ),
+        (
+            |s| *coupled(s).1 = 181.0,
+            "angle variation",
+            "[0, 180] degrees",
+        ),
+        (|s| *coupled(s).3 = -1.0, "wiggle angle", "[0, 180] degrees"),
+        (
+            |s| *coupled(s).2 = 1.5,
+            "fracture.wiggle_probability",
+            "[0, 1]",
+        ),
+        (
+            |s| {
+                s.objects[0].fracture = Some(FractureSpec::Manual {
+                    crack_length: 0.0,
+                    branch_angle_deg: 35.0,
+                    angle_variation_deg: 20.0,
+                    wiggle_probability: 0.3,
+                    wiggle_angle_deg: 20.0,
+                    origin: None,
+                })
+            },
+            "fracture.crack_length",
+            "> 0 m",
+        ),
+        (|s| s.simulation.dt = 0.0, "simulation.dt", "> 0 s"),
+        (
+            |s| s.simulation.ballistic_dt = f64::NAN,
+            "simulation.ballistic_dt",
+            "> 0 s",
+        ),
+        (
+            |s| s.simulation.contact_dt = -1.0,
+            "simulation.contact_dt",
+            "> 0 s",
+        ),
+        (
+            |s| s.simulation.duration = Some(0.0),
+            "simulation.duration",
+            "> 0 s",
+        ),
+        (
+            |s| s.simulation.contact_dt = 0.03,
+            "simulation.contact_dt",
+            "[simulation.dt, 0.02] s",
+        ),
+        (
+            |s| s.simulation.contact_dt = 1e-5,
+            "simulation.contact_dt",
+            "[simulation.dt, 0.02] s",
+        ),
+        (
+            |s| s.ground.as_mut().unwrap().height = f64::NAN,
+            "ground.height",
+            "finite",
+        ),
+        (
+            |s| s.ground.as_mut().unwrap().friction = 2.5,
+            "ground.friction",
+            "[0, 2]",
+        ),
+        (
+            |s| s.ground.as_mut().unwrap().restitution = -0.1,
+            "ground.restitution",
+            "[0, 1]",
+        ),
+        (
+            |s| s.ground.as_mut().unwrap().height = 1.5,
+            "charges[0] is below the ground",
+            "ground.height = 1.5 m",
+        ),
+        (
+            |s| {
+                s.simulation.dt = 2e-3;
+                s.simulation.contact_dt = 4e-3;
+            },
+            "simulation.dt (0.002)",
+            "must not exceed simulation.ballistic_dt (0.001)",
+        ),
+        (
+            |s| s.simulation.gravity[1] = f64::NEG_INFINITY,
+            "simulation.gravity",
+            "finite",
+        ),
+        (
+            |s| s.simulation.air_density = -1.0,
+            "simulation.air_density",
+            ">= 0 kg/m^3",
+        ),
+        (
+            |s| s.simulation.damping = f64::NAN,
+            "simulation.damping",
+            ">= 0",
+        ),
+        (|s| s.output.fps = 0.5, "output.fps", "[1, 1000]"),
+        (|s| s.output.fps = 1000.5, "output.fps", "[1, 1000]"),
+    ];
+
+    #[test]
+    fn check_refuses_each_bad_value_naming_the_field_and_its_range() {
+        valid().check().unwrap_or_else(|e| panic!("{e}"));
+        for (k, (change, field, range)) in BAD.iter().enumerate() {
+            let mut scene = valid();
+            change(&mut scene.scene);
+            let e = scene
+                .check()
+                .map(|()| "accepted".to_string())
+                .unwrap_or_else(|e| e.to_string());
+            assert!(
+                e.starts_with("code: ") && e.contains(field) && e.contains(range),
+                "case {k} ({field}): {e}"
+            );
+            assert!(!e.contains('\n'), "{e}");
+        }
+    }
+
+    #[test]
+    fn check_accepts_the_ends_of_each_closed_range() {
+        let ends: &[Change] = &[
+            |s| *coupled(s).5 = 0.0,
+            |s| *coupled(s).5 = 1.0,
+            |s| *coupled(s).2 = 1.0,
+            |s| *coupled(s).1 = 180.0,
+            |s| s.objects[1].array.as_mut().unwrap().count = [1, 1000],
+            |s| s.ground.as_mut().unwrap().friction = 2.0,
+            |s| s.ground.as_mut().unwrap().restitution = 1.0,
+            |s| s.ground.as_mut().unwrap().height = 1.0,
+            |s| s.simulation.contact_dt = 0.02,
+            |s| s.simulation.contact_dt = s.simulation.dt,
+            |s| s.simulation.air_density = 0.0,
+            |s| s.output.fps = 1.0,
+            |s| s.output.fps = 1000.0,
+            |s| s.charges[0].detonation_time = 0.0,
+            |s| s.ground = None,
+        ];
+        for (k, change) in ends.iter().enumerate() {
+            let mut scene = valid();
+            change(&mut scene.scene);
+            assert!(scene.check().is_ok(), "case {k}: {:?}", scene.check());
+        }
+    }
+
+    /// The first problem found is reported: the charges before the objects, the objects in
+    /// order, the simulation after them.
+    #[test]
+    fn check_reports_the_first_problem() {
+        let mut scene = valid();
+        scene.scene.output.fps = 0.0;
+        scene.scene.simulation.damping = -1.0;
+        scene.scene.objects[2].density = Some(-1.0);
+        scene.scene.objects[1].density = Some(-1.0);
+        scene.scene.charges[0].mass = -1.0;
+        let mut seen = Vec::new();
+        for needle in [
+            "charges[0].mass",
+            "objects[1]",
+            "objects[2]",
+            "simulation.damping",
+            "output.fps",
+        ] {
+            let e = scene.check().unwrap_err().to_string();
+            assert!(e.contains(needle), "{needle}: {e}");
+            seen.push(e);
+            match needle {
+                "charges[0].mass" => scene.scene.charges[0].mass = 1.0,
+                "objects[1]" => scene.scene.objects[1].density = None,
+                "objects[2]" => scene.scene.objects[2].density = None,
+                "simulation.damping" => scene.scene.simulation.damping = 1.0,
+                _ => scene.scene.output.fps = 60.0,
+            }
+        }
+        assert!(scene.check().is_ok());
     }
 
     #[test]
