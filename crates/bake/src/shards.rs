@@ -25,11 +25,10 @@
 use blast_core::body::Pose;
 use blast_core::curves::Charge;
 use blast_core::mesh::{MassProperties, Mesh};
-use fracture::convex::{convex_pieces, simplify_outline};
 use fracture::coupling::{self, ChargeFrame, FieldCoupling, Material as FractureMaterial, Pane};
 use fracture::shatter::ShatterParams;
-use fracture::triangulate::triangulate;
 use fracture::{FractureParams, Fracturer, Outline};
+use fracture_rapier::shard_pieces_with;
 use glam::{DVec2, DVec3};
 
 use crate::error::BakeError;
@@ -84,13 +83,9 @@ pub(crate) struct ShardBody {
     pub pieces: Vec<Vec<DVec3>>,
 }
 
-/// The most corners of a convex piece of a shard's collider. Measured on the `window`
-/// scene with rapier 0.36: the deepest dip of any shard into the floor on landing is 4 mm with
-/// four corners, 16 mm with six and 21 mm uncapped (which is twice as fast).
-pub(crate) const MAX_PIECE_CORNERS: usize = 4;
-/// How far a shard's collision outline may stray from its outline, m: the outline is
-/// simplified ([`simplify_outline`]) before it is cut into convex pieces.
-pub const COLLIDER_TOLERANCE: f64 = 1e-3;
+// The collider's settings are the contact crate's (its docs give the measurements).
+pub use fracture_rapier::COLLIDER_TOLERANCE;
+pub(crate) use fracture_rapier::MAX_PIECE_CORNERS;
 
 /// One pane to fracture: where it is, what hits it, and how its shards are drawn.
 #[derive(Clone, Copy, Debug)]
@@ -323,33 +318,20 @@ pub(crate) fn fracture_pane(
             };
             let pose = shard.world_pose(job.pose, &outline);
             let centre = shard.position.truncate();
-            let h = 0.5 * thickness;
             let fail = |reason: String| BakeError::Collider {
                 scene: scene.clone(),
                 at: format!("object '{name}' shard {k}"),
                 reason,
             };
-            let polygon = &shard.fragment.polygon;
-            let kept = simplify_outline(polygon, COLLIDER_TOLERANCE);
-            let outline: Vec<DVec2> = kept.iter().map(|&i| polygon[i as usize]).collect();
-            let triangles = if kept.len() == polygon.len() {
-                shard.triangles.clone()
-            } else {
-                triangulate(&outline).map_err(|e| fail(e.to_string()))?
-            };
-            let pieces = convex_pieces(&outline, &triangles, MAX_PIECE_CORNERS)
-                .map_err(|e| fail(e.to_string()))?
-                .iter()
-                .map(|piece| {
-                    piece
-                        .iter()
-                        .flat_map(|&i| {
-                            let p = outline[i as usize] - centre;
-                            [DVec3::new(p.x, p.y, h), DVec3::new(p.x, p.y, -h)]
-                        })
-                        .collect()
-                })
-                .collect();
+            let pieces = shard_pieces_with(
+                &shard.fragment.polygon,
+                &shard.triangles,
+                centre,
+                thickness,
+                COLLIDER_TOLERANCE,
+                MAX_PIECE_CORNERS,
+            )
+            .map_err(|e| fail(e.to_string()))?;
             Ok(ShardBody {
                 mesh: shard.prism,
                 mass: shard.mass,

@@ -159,8 +159,8 @@ pub use grid::GridMemory;
 pub use outline::{MAX_COORDINATE, Outline, OutlineError};
 pub use pane::{Material, Pane};
 pub use params::{
-    ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG, MIN_CRACK_PER_CELL, ParamError,
-    SteerParams,
+    ForkChoice, FractureError, FractureParams, MIN_BRANCH_ANGLE_DEG, MIN_CRACK_PER_CELL,
+    ParamError, SteerParams,
 };
 pub use pattern::{Crack, CrackEnd, CrackPattern, GrowthStats};
 #[cfg(feature = "triangulation")]

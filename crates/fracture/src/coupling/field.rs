@@ -318,10 +318,7 @@ impl Pane {
             }
         }
         let (sx, sy) = coupling.steer_grid(self.width, self.height);
-        let steer_field = stress
-            .field
-            .grid(sx, sy)
-            .map_err(CouplingError::Stress)?;
+        let steer_field = stress.field.grid(sx, sy).map_err(CouplingError::Stress)?;
         let m = &self.material;
         let steer = SteerParams {
             steering: coupling.steering,
@@ -415,9 +412,16 @@ mod tests {
         };
         let direct = blast_stress(&pane, &local, &params).unwrap();
         let (peak, i, j) = direct.grid.max_sigma1().unwrap();
-        assert!((r.peak_sigma1 - peak).abs() <= 1e-9 * peak, "{}", r.peak_sigma1);
+        assert!(
+            (r.peak_sigma1 - peak).abs() <= 1e-9 * peak,
+            "{}",
+            r.peak_sigma1
+        );
         assert!(r.peak_at.distance(direct.grid.centre(i, j)) < 1e-12);
-        let b = r.breakage.as_ref().expect("1 kg at 2 m breaks a 6 mm window");
+        let b = r
+            .breakage
+            .as_ref()
+            .expect("1 kg at 2 m breaks a 6 mm window");
         let griffith = Material::GLASS.critical_crack_length(r.peak_sigma1);
         assert_eq!(b.griffith_crack_length, griffith);
         let (lo, hi) = pattern_crack_range(1.0, 0.8, 2048).unwrap();
@@ -512,10 +516,7 @@ mod tests {
             ..d
         };
         assert!(err(&[(c, 0.0)], few).contains("stress_cells 7"));
-        let steer = FieldCoupling {
-            steering: 1.5,
-            ..d
-        };
+        let steer = FieldCoupling { steering: 1.5, ..d };
         assert!(err(&[(c, 0.0)], steer).contains("steering 1.5"));
         // A charge on the pane's face has no standoff.
         let on = moved(&c, DVec3::new(0.5, 0.4, 0.0));

@@ -149,4 +149,3 @@ pub use crate::pane::{
     Material, PLATE_BETA, Pane, PaneError, PaneLoad, PaneResponse, griffith_critical_length,
     pane_load, plate_beta,
 };
-

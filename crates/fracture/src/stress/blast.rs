@@ -36,8 +36,8 @@ use glam::{DVec2, DVec3};
 use super::navier::{Plate, PlateStress, PressureGrid, SeriesTerms};
 use super::sdof::{LOAD_FACTOR, Sdof, SdofPeak};
 use super::{Principal, StressError, StressField, StressGrid, check_grid, positive};
-use crate::pane::Pane;
 use crate::math;
+use crate::pane::Pane;
 
 /// The time shape of each cell's pulse.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

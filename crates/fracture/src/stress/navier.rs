@@ -9,8 +9,8 @@ use core::f64::consts::PI;
 use glam::DVec2;
 
 use super::{PlaneStress, Principal, StressError, StressField, StressGrid, check_grid, positive};
-use crate::pane::Pane;
 use crate::math;
+use crate::pane::Pane;
 
 /// The most terms of [`SeriesTerms`] along one axis.
 pub const MAX_TERMS: usize = 2000;

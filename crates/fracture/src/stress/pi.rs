@@ -23,8 +23,8 @@ use blast_core::pulse::Pulse;
 use super::navier::Plate;
 use super::sdof::Sdof;
 use super::{StressError, positive};
-use crate::pane::Pane;
 use crate::math;
+use crate::pane::Pane;
 
 /// One point of the breakage threshold.
 #[derive(Debug, Clone, Copy, PartialEq)]
