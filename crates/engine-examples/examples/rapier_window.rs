@@ -4,8 +4,9 @@
 //! `cargo run --release -p engine-examples --example rapier_window`
 //!
 //! - The pane (1.1 m × 0.9 m × 6 mm annealed glass, its sill 1 m above the ground, in a timber
-//!   frame) is loaded by 3 kg of TNT 3 m in front of it. The fracture crate's coupling turns
-//!   the charge and the pane's pose into the pattern's crack length and origin, and one call
+//!   frame) is loaded by 3 kg of TNT 3 m in front of it. The fracture crate's coupled mode,
+//!   `Pane::respond_to_blast`, judges the pane by its stress field and gives the pattern's
+//!   crack length, origins and the field the cracks steer in, as the scenes have it; one call
 //!   shatters the pane into shards with prism meshes and exact mass properties.
 //! - `fracture_rapier::ContactWorld` holds the ground, the frame and one body per shard (its
 //!   compound of convex prisms, its exact mass properties); shards collide with the ground,
@@ -25,11 +26,10 @@ use std::error::Error;
 use blast_core::body::Pose;
 use blast_core::curves::{Burst, Charge};
 use blast_core::glam::{DQuat, DVec3};
-use blast_core::loading::{BlastLoader, BodyShape, LoadingParams};
-use blast_core::panel::PanelGranularity;
-use fracture::coupling::{CouplingParams, Material, Pane};
-use fracture::shatter::{ShatterParams, shatter};
-use fracture::{FractureParams, Outline};
+use blast_core::loading::{BlastLoader, LoadingParams};
+use fracture::coupling::{ChargeFrame, FieldCoupling, Material, Pane};
+use fracture::shatter::ShatterParams;
+use fracture::{FractureParams, Fracturer, Outline};
 use fracture_rapier::{
     BlastLink, BodySetup, ContactParams, ContactWorld, Ground, REST_SPEED, Shape, is_speck,
 };
@@ -63,15 +63,16 @@ fn main() -> Result<(), Box<dyn Error>> {
         thickness,
         material: Material::GLASS,
     };
-    let coupling = CouplingParams {
+    let coupling = FieldCoupling {
         grid_resolution: GRID,
-        ..CouplingParams::DEFAULT
+        ..FieldCoupling::DEFAULT
     };
-    let response = pane.respond_to_charge(&charge, &pane_pose, &coupling)?;
-    let Some(seed) = response.seed else {
+    let response =
+        pane.respond_to_blast(&[(charge, 0.0)], ChargeFrame::World(&pane_pose), &coupling)?;
+    let Some(breakage) = response.breakage else {
         println!(
-            "the pane holds: {:.1} kPa is below its breaking pressure",
-            response.load.peak_pressure / 1e3
+            "the pane holds: peak sigma1 {:.1} MPa is below its breaking stress",
+            response.peak_sigma1 / 1e6
         );
         return Ok(());
     };
@@ -88,15 +89,19 @@ fn main() -> Result<(), Box<dyn Error>> {
         density: Material::GLASS.density,
         ..ShatterParams::DEFAULT
     };
-    let shattered = shatter(
-        &Outline::rectangle(width, height)?,
-        &seed.params(&style),
+    let outline = Outline::rectangle(width, height)?;
+    let shattered = Fracturer::new().shatter_steered(
+        &outline,
+        &breakage.params(&style),
         &slab,
+        &breakage.steer_field,
+        &breakage.steer,
     )?;
     println!(
-        "peak pressure {:.1} kPa, pattern crack length {:.1} mm",
-        response.load.peak_pressure / 1e3,
-        seed.crack_length * 1e3
+        "peak pressure {:.1} kPa, peak sigma1 {:.0} MPa, pattern crack length {:.1} mm",
+        response.peak_pressure / 1e3,
+        response.peak_sigma1 / 1e6,
+        breakage.crack_length * 1e3
     );
 
     // The engine's world: the ground, the frame, one body per shard, each linked to its
@@ -123,16 +128,11 @@ fn main() -> Result<(), Box<dyn Error>> {
         ))?;
     }
     let mut loader = BlastLoader::new(charge, LoadingParams::DEFAULT)?;
-    let corner = DVec3::new(0.5 * width, 0.5 * height, 0.0);
     let mut shards = Vec::new();
     for shard in shattered.shards.iter().filter(|s| !is_speck(s)) {
-        let pose = Pose::new(
-            pane_pose.transform_point(shard.position - corner),
-            pane_pose.rotation,
-        );
-        let panels =
-            BodyShape::from_mesh(&shard.prism, DVec3::ZERO, PanelGranularity::MERGE_COPLANAR)?;
-        let handle = loader.add_body(panels, &pose)?;
+        // The shard's world pose from the pane's, and its shape for the loader.
+        let pose = shard.world_pose(&pane_pose, &outline);
+        let handle = loader.add_body(shard.body_shape()?, &pose)?;
         let setup = BodySetup::shard(shard, thickness, pose, 0, BlastLink::Loader(handle))?;
         shards.push((world.add_body(setup)?, shard.prism.vertices()));
     }
