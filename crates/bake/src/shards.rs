@@ -25,9 +25,11 @@
 use blast_core::body::Pose;
 use blast_core::curves::Charge;
 use blast_core::mesh::{MassProperties, Mesh};
-use fracture::coupling::{self, ChargeFrame, FieldCoupling, Material as FractureMaterial, Pane};
+use fracture::coupling::{
+    self, Breakage, ChargeFrame, FieldCoupling, Material as FractureMaterial, Pane,
+};
 use fracture::shatter::ShatterParams;
-use fracture::{FractureParams, Fracturer, Outline};
+use fracture::{FractureParams, Fracturer, Outline, PaneShard};
 use fracture_rapier::shard_pieces_with;
 use glam::{DVec2, DVec3};
 
@@ -117,7 +119,6 @@ pub(crate) fn fracture_pane(
 ) -> Result<(PaneReport, Option<Vec<ShardBody>>), BakeError> {
     let scene = &job.scene.source;
     let name = job.name;
-    let blast = |e| BakeError::blast(scene, format!("object '{name}'"), e);
     let broken = |error| BakeError::Fracture {
         scene: scene.clone(),
         object: name.into(),
@@ -149,24 +150,7 @@ pub(crate) fn fracture_pane(
         specks: (0, 0.0),
         pattern_png: None,
     };
-    // The plain load of the strongest charge (the first of equal ones). The coupled mode gets
-    // its loads from the coupling instead, so that each is computed once.
-    let strongest = || -> Result<coupling::PaneLoad, BakeError> {
-        let mut best: Option<coupling::PaneLoad> = None;
-        for (c, _) in job.charges {
-            let load = coupling::pane_load(c, job.pose, width, height, thickness).map_err(blast)?;
-            if best.is_none_or(|b| load.peak_pressure > b.peak_pressure) {
-                best = Some(load);
-            }
-        }
-        best.ok_or_else(|| {
-            blast(blast_core::BlastError::invalid(
-                "charges",
-                0.0,
-                "at least one charge",
-            ))
-        })
-    };
+    let strongest = || strongest_load(job, [width, height, thickness]);
     let Some(shape) = fracture_spec.pattern_shape() else {
         report.peak_pressure = strongest()?.peak_pressure;
         return Ok((report, None));
@@ -180,15 +164,6 @@ pub(crate) fn fracture_pane(
             arrest,
             ..
         } => {
-            let pane = Pane {
-                width,
-                height,
-                thickness,
-                material: FractureMaterial {
-                    density: job.density,
-                    ..FractureMaterial::GLASS
-                },
-            };
             let coupling = FieldCoupling {
                 crack_scale,
                 grid_resolution: GRID,
@@ -197,23 +172,16 @@ pub(crate) fn fracture_pane(
                 arrest,
                 ..FieldCoupling::DEFAULT
             };
-            let response = pane
-                .respond_to_blast(job.charges, ChargeFrame::World(job.pose), &coupling)
-                .map_err(|error| BakeError::Coupling {
-                    scene: scene.clone(),
-                    object: name.into(),
-                    error,
-                })?;
-            report.peak_pressure = response.peak_pressure;
-            let Some(breakage) = response.breakage else {
-                return Ok((report, None));
-            };
-            report.griffith_crack_length = Some(breakage.griffith_crack_length);
-            (
-                breakage.crack_length,
-                breakage.origins,
-                Some((breakage.steer_field, breakage.steer)),
-            )
+            match coupled(job, [width, height, thickness], &coupling, &mut report)? {
+                None => return Ok((report, None)),
+                Some(Breakage {
+                    crack_length,
+                    origins,
+                    steer_field,
+                    steer,
+                    ..
+                }) => (crack_length, origins, Some((steer_field, steer))),
+            }
         }
         FractureSpec::Manual {
             crack_length,
@@ -222,15 +190,10 @@ pub(crate) fn fracture_pane(
         } => {
             let strongest = strongest()?;
             report.peak_pressure = strongest.peak_pressure;
-            // Strictly inside the outline, as the fracture crate requires.
-            let inset = 0.5 * width.max(height) / f64::from(GRID);
             let origin = origin.map(DVec2::from_array).unwrap_or(strongest.nearest);
             (
                 crack_length,
-                vec![origin.clamp(
-                    DVec2::splat(inset),
-                    DVec2::new(width - inset, height - inset),
-                )],
+                vec![inset_origin(origin, width, height)],
                 None,
             )
         }
@@ -253,29 +216,15 @@ pub(crate) fn fracture_pane(
         density: job.density,
         uv: None,
     };
+    let mut fracturer = Fracturer::new();
     let shattered = match &steer {
-        None => Fracturer::new().shatter(&outline, &params, &slab),
-        Some((field, steer)) => {
-            Fracturer::new().shatter_steered(&outline, &params, &slab, field, steer)
-        }
+        None => fracturer.shatter(&outline, &params, &slab),
+        Some((field, steer)) => fracturer.shatter_steered(&outline, &params, &slab, field, steer),
     }
     .map_err(broken)?;
     report.crack_length = Some(crack_length);
     report.fragments = shattered.shards.len();
-    let fragments: Vec<fracture::Fragment> = shattered
-        .shards
-        .iter()
-        .map(|s| s.fragment.clone())
-        .collect();
-    let triangles: Vec<Vec<[u32; 3]>> = shattered
-        .shards
-        .iter()
-        .map(|s| s.triangles.clone())
-        .collect();
-    report.pattern_png = PatternDrawing::new(&shattered.pattern, &fragments, &triangles)
-        .and_then(|d| d.png())
-        .ok();
-
+    report.pattern_png = pattern_png(&shattered);
     let shards = shattered
         .shards
         .into_iter()
@@ -288,59 +237,151 @@ pub(crate) fn fracture_pane(
             }
             !speck
         })
-        .map(|(k, shard)| {
-            let vertices = shard
-                .mesh
-                .positions
-                .iter()
-                .zip(&shard.mesh.normals)
-                .zip(&shard.mesh.uvs)
-                .map(|((p, n), t)| glb::Vertex {
-                    position: p.as_vec3().to_array(),
-                    normal: n.as_vec3().to_array(),
-                    uv: [t.x as f32, 1.0 - t.y as f32],
-                })
-                .collect();
-            let flat = |tris: &[[u32; 3]]| tris.iter().flatten().copied().collect::<Vec<u32>>();
-            let render = glb::Mesh {
-                name: format!("{name}-shard-{k}"),
-                vertices,
-                primitives: vec![
-                    glb::Primitive {
-                        indices: flat(&shard.mesh.surface),
-                        material: job.material,
-                    },
-                    glb::Primitive {
-                        indices: flat(&shard.mesh.interior),
-                        material: job.interior,
-                    },
-                ],
-            };
-            let pose = shard.world_pose(job.pose, &outline);
-            let centre = shard.position.truncate();
-            let fail = |reason: String| BakeError::Collider {
-                scene: scene.clone(),
-                at: format!("object '{name}' shard {k}"),
-                reason,
-            };
-            let pieces = shard_pieces_with(
-                &shard.fragment.polygon,
-                &shard.triangles,
-                centre,
-                thickness,
-                COLLIDER_TOLERANCE,
-                MAX_PIECE_CORNERS,
-            )
-            .map_err(|e| fail(e.to_string()))?;
-            Ok(ShardBody {
-                mesh: shard.prism,
-                mass: shard.mass,
-                pose,
-                render,
-                front_area: shard.fragment.area,
-                pieces,
-            })
-        })
+        .map(|(k, shard)| shard_body(job, k, shard, &outline, thickness))
         .collect::<Result<Vec<_>, BakeError>>()?;
     Ok((report, Some(shards)))
+}
+
+/// The plain load of the strongest of `job`'s charges (the first of equal ones) on a pane of
+/// `[width, height, thickness]`: the manual mode's and the holding pane's peak pressure.
+fn strongest_load(job: &PaneJob<'_>, dims: [f64; 3]) -> Result<coupling::PaneLoad, BakeError> {
+    let [width, height, thickness] = dims;
+    let blast = |e| BakeError::blast(&job.scene.source, format!("object '{}'", job.name), e);
+    let mut best: Option<coupling::PaneLoad> = None;
+    for (c, _) in job.charges {
+        let load = coupling::pane_load(c, job.pose, width, height, thickness).map_err(blast)?;
+        if best.is_none_or(|b| load.peak_pressure > b.peak_pressure) {
+            best = Some(load);
+        }
+    }
+    best.ok_or_else(|| {
+        blast(blast_core::BlastError::invalid(
+            "charges",
+            0.0,
+            "at least one charge",
+        ))
+    })
+}
+
+/// The coupled mode: the pane of `job` (`[width, height, thickness]`) judged by
+/// [`Pane::respond_to_blast`] with `coupling`; its peak pressure and Griffith length go into
+/// `report`. `None` when the pane holds.
+fn coupled(
+    job: &PaneJob<'_>,
+    dims: [f64; 3],
+    coupling: &FieldCoupling,
+    report: &mut PaneReport,
+) -> Result<Option<Breakage>, BakeError> {
+    let [width, height, thickness] = dims;
+    let pane = Pane {
+        width,
+        height,
+        thickness,
+        material: FractureMaterial {
+            density: job.density,
+            ..FractureMaterial::GLASS
+        },
+    };
+    let response = pane
+        .respond_to_blast(job.charges, ChargeFrame::World(job.pose), coupling)
+        .map_err(|error| BakeError::Coupling {
+            scene: job.scene.source.clone(),
+            object: job.name.into(),
+            error,
+        })?;
+    report.peak_pressure = response.peak_pressure;
+    if let Some(b) = &response.breakage {
+        report.griffith_crack_length = Some(b.griffith_crack_length);
+    }
+    Ok(response.breakage)
+}
+
+/// Shard `k` of the pane of `job` (`outline`, `thickness`) as a body of the scene: its world
+/// pose, render mesh and collider pieces.
+fn shard_body(
+    job: &PaneJob<'_>,
+    k: usize,
+    shard: PaneShard,
+    outline: &Outline,
+    thickness: f64,
+) -> Result<ShardBody, BakeError> {
+    let (scene, name) = (&job.scene.source, job.name);
+    let vertices = shard
+        .mesh
+        .positions
+        .iter()
+        .zip(&shard.mesh.normals)
+        .zip(&shard.mesh.uvs)
+        .map(|((p, n), t)| glb::Vertex {
+            position: p.as_vec3().to_array(),
+            normal: n.as_vec3().to_array(),
+            uv: [t.x as f32, 1.0 - t.y as f32],
+        })
+        .collect();
+    let flat = |tris: &[[u32; 3]]| tris.iter().flatten().copied().collect::<Vec<u32>>();
+    let render = glb::Mesh {
+        name: format!("{name}-shard-{k}"),
+        vertices,
+        primitives: vec![
+            glb::Primitive {
+                indices: flat(&shard.mesh.surface),
+                material: job.material,
+            },
+            glb::Primitive {
+                indices: flat(&shard.mesh.interior),
+                material: job.interior,
+            },
+        ],
+    };
+    let pose = shard.world_pose(job.pose, outline);
+    let centre = shard.position.truncate();
+    let fail = |reason: String| BakeError::Collider {
+        scene: scene.clone(),
+        at: format!("object '{name}' shard {k}"),
+        reason,
+    };
+    let pieces = shard_pieces_with(
+        &shard.fragment.polygon,
+        &shard.triangles,
+        centre,
+        thickness,
+        COLLIDER_TOLERANCE,
+        MAX_PIECE_CORNERS,
+    )
+    .map_err(|e| fail(e.to_string()))?;
+    Ok(ShardBody {
+        mesh: shard.prism,
+        mass: shard.mass,
+        pose,
+        render,
+        front_area: shard.fragment.area,
+        pieces,
+    })
+}
+
+/// The pattern of `shattered` drawn as a PNG (`None` if it cannot be drawn).
+fn pattern_png(shattered: &fracture::Shattered) -> Option<Vec<u8>> {
+    let fragments: Vec<fracture::Fragment> = shattered
+        .shards
+        .iter()
+        .map(|s| s.fragment.clone())
+        .collect();
+    let triangles: Vec<Vec<[u32; 3]>> = shattered
+        .shards
+        .iter()
+        .map(|s| s.triangles.clone())
+        .collect();
+    PatternDrawing::new(&shattered.pattern, &fragments, &triangles)
+        .and_then(|d| d.png())
+        .ok()
+}
+
+/// `origin` kept half a grid cell inside the `width × height` outline, strictly inside as the
+/// fracture crate requires.
+fn inset_origin(origin: DVec2, width: f64, height: f64) -> DVec2 {
+    let inset = 0.5 * width.max(height) / f64::from(GRID);
+    origin.clamp(
+        DVec2::splat(inset),
+        DVec2::new(width - inset, height - inset),
+    )
 }
