@@ -142,7 +142,10 @@ pub use charge::{
     ChargeResponse, CouplingError, CouplingParams, DEFAULT_CRACK_SCALE, PatternSeed,
     pattern_crack_range,
 };
-pub use field::{BlastResponse, Breakage, ChargeFrame, DEFAULT_FIELD_CRACK_SCALE, FieldCoupling};
+pub use field::{
+    BlastResponse, Breakage, ChargeFrame, DEFAULT_FIELD_CRACK_SCALE, FieldCoupling,
+    STRESS_CELLS_SHORT_MIN,
+};
 
 // The pane and its material live in [`crate::pane`]; here too, where the coupling starts.
 pub use crate::pane::{
