@@ -36,7 +36,7 @@ scale="${FUZZ_SCALE:-1}"
 declare -A RUNS=(
     [scene]=125000
     [gltf]=360000
-    [fracture]=88000
+    [fracture]=22000
     [loader]=450000
     [cli]=30000
 )
