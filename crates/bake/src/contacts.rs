@@ -24,9 +24,7 @@
 
 use blast_core::body::Pose;
 use blast_core::sim::World;
-use fracture_rapier::{
-    Collisions, ContactError, ContactParams, Ground, InertiaConversion, WorldBody,
-};
+use fracture_rapier::{Collisions, ContactError, ContactParams, Ground, WorldBody};
 use glam::DVec3;
 
 use crate::error::BakeError;
@@ -79,16 +77,15 @@ impl ContactWorld {
         setups: Vec<BodySetup>,
         ground: Option<&GroundSpec>,
         contacts: Contacts,
+        substeps: u32,
+        threads: usize,
     ) -> Result<Self, BakeError> {
         let mut params = ContactParams::DEFAULT;
+        params.substeps = substeps as usize;
         params.collisions = match contacts {
             Contacts::Full => Collisions::All,
             Contacts::Ground | Contacts::None => Collisions::GroundOnly,
         };
-        // The inertia tensors as they are: rapier 0.36 gets the principal axes of shards of a
-        // few grams wrong this way, but the committed digests of the bakes are of it. Switching
-        // to `Rescaled` (the crate's default) changes the window's bytes, not the brick wall's.
-        params.inertia = InertiaConversion::Direct;
         let ground = ground.map(|g| {
             let mut ground = Ground::at(g.height);
             ground.friction = g.friction;
@@ -109,9 +106,16 @@ impl ContactWorld {
                 }
             })
             .collect();
-        let inner =
+        #[cfg_attr(not(feature = "parallel"), allow(unused_mut))]
+        let mut inner =
             fracture_rapier::ContactWorld::from_world(world, &params, ground.as_ref(), bodies)
                 .map_err(|e| error(scene, &names, e))?;
+        #[cfg(feature = "parallel")]
+        inner
+            .set_threads(threads)
+            .map_err(|e| error(scene, &names, e))?;
+        #[cfg(not(feature = "parallel"))]
+        let _ = threads;
         Ok(Self { inner, names })
     }
 
@@ -150,6 +154,11 @@ impl ContactWorld {
     /// Once per sample: rolling resistance and freezing ([`fracture_rapier::ContactWorld::settle`]).
     pub(crate) fn after_sample(&mut self, dt: f64) {
         self.inner.settle(dt);
+    }
+
+    /// Awake, flying and frozen bodies, as of the last sample.
+    pub(crate) fn activity(&self) -> fracture_rapier::Activity {
+        self.inner.activity()
     }
 
     /// Bodies frozen once settled.

@@ -380,6 +380,7 @@ impl HazardTest {
             seed: self.seed,
             fps: Some(FPS),
             duration: Some(DURATION_S),
+            ..Overrides::default()
         };
         let baked = simulate(&scene, &overrides, |_| {})?;
         let report = rate(self, &baked);

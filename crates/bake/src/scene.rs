@@ -367,10 +367,14 @@ pub struct SimulationSpec {
     pub dt: f64,
     /// Time step once every body is ballistic, s, without contacts. Default 1e-3.
     pub ballistic_dt: f64,
-    /// Time step of the contact solver once every body has finished loading, s. Default
-    /// 1/480: shards landing at 5 m/s then dip under 7 mm into the floor, at 1/240 up to 2 cm
-    /// (during loading the contacts run at `dt`).
+    /// Time step of the contact solver once every body has finished loading, s (rapier's
+    /// narrow phase runs once a step). Default 1/240 with 2 [`Self::substeps`]: no shard of
+    /// the default window dips more than 1 cm into the floor on landing, for half the cost
+    /// of 1/480; at 1/120 they dip up to 4 cm (the README's table of steps).
     pub contact_dt: f64,
+    /// Solver substeps in each contact step, 1 to 64 (rapier solves and integrates the
+    /// step's contacts this many times; the narrow phase runs once a step). Default 2.
+    pub substeps: u32,
     /// What moving bodies collide with. Default [`Contacts::Full`].
     pub contacts: Contacts,
     /// Longest animation, s. With contacts the animation ends earlier, once every moving body
@@ -393,7 +397,8 @@ impl Default for SimulationSpec {
         Self {
             dt: 2e-5,
             ballistic_dt: 1e-3,
-            contact_dt: 1.0 / 480.0,
+            contact_dt: 1.0 / 240.0,
+            substeps: 2,
             contacts: Contacts::Full,
             duration: None,
             gravity: [0.0, -9.81, 0.0],
@@ -826,6 +831,12 @@ impl LoadedScene {
             return self.fail(format!(
                 "simulation.contact_dt must be in [simulation.dt, 0.02] s, got {}",
                 sim.contact_dt
+            ));
+        }
+        if !(1..=64).contains(&sim.substeps) {
+            return self.fail(format!(
+                "simulation.substeps must be an integer in [1, 64], got {}",
+                sim.substeps
             ));
         }
         Ok(())

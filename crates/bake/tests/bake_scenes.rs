@@ -350,6 +350,9 @@ fn bad_input_exits_2_with_one_line_and_writes_nothing() {
         (&["--duration", "-1"], "--duration"),
         (&["--contacts", "some"], "--contacts"),
         (&["--seed", "x"], "--seed"),
+        (&["--threads", "0"], "--threads"),
+        (&["--threads", "two"], "--threads"),
+        (&["--threads", "-1"], "--threads"),
         (&["--frames", "0"], "--frames"),
         (&["--frames", "6", "--view", "top"], "--view"),
         // The plain `bake` has no renderer: it names the command that has one, same arguments.

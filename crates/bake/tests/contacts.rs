@@ -195,16 +195,20 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 /// The contact simulation is deterministic: the brick wall (rapier all the way, the bricks
-/// stand on the ground from the start) bakes to the same bytes twice, and to the committed
-/// digest (rapier's `enhanced-determinism`: the same on every platform). Update the digest
-/// when a change of the bake is intended.
+/// stand on the ground from the start) bakes to the same bytes on 1, 2 and 3 threads, and to
+/// the committed digest (rapier's `enhanced-determinism`: the same on every platform and for
+/// any thread count). Update the digest when a change of the bake is intended.
 #[test]
 fn the_brick_wall_with_contacts_bakes_to_the_same_bytes() {
     let scene = LoadedScene::open("brick-wall").unwrap();
     assert_eq!(scene.scene.simulation.contacts, Contacts::Full);
-    let bake = || {
+    let bake = |threads| {
         let dir = tempfile::tempdir().unwrap();
-        let report = bake::bake(&scene, &Overrides::default(), dir.path(), |_| {}).unwrap();
+        let overrides = Overrides {
+            threads: Some(threads),
+            ..Overrides::default()
+        };
+        let report = bake::bake(&scene, &overrides, dir.path(), |_| {}).unwrap();
         let summary = report
             .baked
             .contacts
@@ -213,8 +217,9 @@ fn the_brick_wall_with_contacts_bakes_to_the_same_bytes() {
         assert!(summary.rest_time.is_some(), "the bricks come to rest");
         (std::fs::read(&report.files[0]).unwrap(), report.baked)
     };
-    let (first, baked) = bake();
-    assert_eq!(first, bake().0);
+    let (first, baked) = bake(1);
+    assert!(first == bake(2).0, "2 threads, other bytes");
+    assert!(first == bake(3).0, "3 threads, other bytes");
     bricks_rest_on_the_ground_apart(&baked);
     let digest = fnv1a(&first);
     println!("brick-wall.glb FNV-1a digest: {digest:#018x}");

@@ -124,7 +124,7 @@
 //!   body to rapier (pose and velocities) when the last pulse has ended
 //!   ([`ContactWorld::take_over`]): a shard leaves the blast with its ballistic velocity, bit
 //!   for bit; then [`ContactWorld::step_with_world`] with no loading step (still-air drag on
-//!   the bodies that touch nothing, as the world has it);
+//!   every free body as the world has it, flying or sliding);
 //! - otherwise (a stacked wall, bricks on the ground) rapier integrates during the loading
 //!   too: [`ContactWorld::step_with_world`] with the blast's own step. Within each rapier step
 //!   the world advances the blast at its own step at the poses of rapier's last step
@@ -151,11 +151,11 @@ pub use error::{ColliderError, ContactError, PiecesError};
 pub use params::{
     BODY_FRICTION, BODY_RESTITUTION, CONTACT_SKIN, Collisions, ContactParams, Ground,
     InertiaConversion, LENGTH_UNIT, PREDICTION, REST_SPEED, ROLLING_DAMPING, SETTLE_SPEED,
-    SETTLE_TIME, SLIVER_AREA, SOFT_CCD,
+    SETTLE_TIME, SLIVER_AREA, SOFT_CCD, SUBSTEPS,
 };
 pub use rapier3d_f64;
 pub use shape::{
     COLLIDER_TOLERANCE, MAX_PIECE_CORNERS, SPECK_AREA, Shape, is_speck, pane_shard_pieces,
     shard_pieces, shard_pieces_with,
 };
-pub use world::{BlastLink, BodySetup, ContactWorld, DEBRIS_MASS, WorldBody, debris_box};
+pub use world::{Activity, BlastLink, BodySetup, ContactWorld, DEBRIS_MASS, WorldBody, debris_box};

@@ -24,10 +24,11 @@ pub const SOFT_CCD: f64 = 0.05;
 /// Rapier's length unit, m: its tolerances (allowed penetration, prediction distance, sleep
 /// speed) fit shards millimetres thick and centimetres across at 10 cm, not at 1 m.
 pub const LENGTH_UNIT: f64 = 0.1;
-/// How far ahead contacts are predicted, m: a shard landing at 5 m/s covers 1 cm per step of
-/// 1/480 s, so it meets the floor's contact before it is in the floor. No shard dips more
-/// than 2.4 mm into the floor at 2 cm (12 mm at 1 cm), for about a quarter more time.
-pub const PREDICTION: f64 = 0.02;
+/// How far ahead contacts are predicted, m: a shard landing at 5 m/s covers 2 cm per step of
+/// 1/240 s, and a rocking shard's far corner more, so it meets the floor's contact before it
+/// is in the floor. At steps of 1/240 s no shard of the default window dips more than 8 mm
+/// into the floor with 4 cm (10 mm with 2 cm).
+pub const PREDICTION: f64 = 0.04;
 /// Every collider's contact skin, m: contacts start this far out, which keeps thin prisms from
 /// sinking into the ground. Resting shards float this far above it.
 pub const CONTACT_SKIN: f64 = 1e-3;
@@ -35,6 +36,10 @@ pub const CONTACT_SKIN: f64 = 1e-3;
 /// rapier 0.36 cannot rest prisms this small on a half-space (they spin up and sink in),
 /// while a cuboid rests. Its mass properties stay the exact ones.
 pub const SLIVER_AREA: f64 = 1e-4;
+
+/// Rapier's solver substeps per step (its `num_solver_iterations`): the narrow phase runs once
+/// a step, the contact solve and the integration this many times on the step's contacts.
+pub const SUBSTEPS: usize = 4;
 
 /// What moving bodies collide with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -88,6 +93,8 @@ pub struct ContactParams {
     pub length_unit: f64,
     /// Shards with a smaller box collide as their box, m², ≥ 0. Default [`SLIVER_AREA`].
     pub sliver_area: f64,
+    /// Solver substeps per step, 1 to 64. Default [`SUBSTEPS`].
+    pub substeps: usize,
     /// What moving bodies collide with. Default [`Collisions::All`].
     pub collisions: Collisions,
     /// How inertia tensors reach rapier. Default [`InertiaConversion::Rescaled`].
@@ -108,6 +115,7 @@ impl ContactParams {
         prediction: PREDICTION,
         length_unit: LENGTH_UNIT,
         sliver_area: SLIVER_AREA,
+        substeps: SUBSTEPS,
         collisions: Collisions::All,
         inertia: InertiaConversion::Rescaled,
     };
@@ -157,7 +165,15 @@ impl ContactParams {
                 expected: "finite and > 0",
             });
         }
-        non_negative("sliver_area", self.sliver_area)
+        non_negative("sliver_area", self.sliver_area)?;
+        if !(1..=64).contains(&self.substeps) {
+            return Err(ContactError::InvalidParameter {
+                name: "substeps",
+                value: self.substeps as f64,
+                expected: "an integer in [1, 64]",
+            });
+        }
+        Ok(())
     }
 }
 

@@ -143,6 +143,17 @@ pub fn debris_box(shard: &PaneShard, thickness: f64) -> Shape {
     Shape::bounding_box(&points)
 }
 
+/// What the moving bodies of a [`ContactWorld`] are doing ([`ContactWorld::activity`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Activity {
+    /// Moving bodies awake (neither asleep nor frozen).
+    pub awake: usize,
+    /// Of those, the ones that touched nothing at the last [`ContactWorld::settle`].
+    pub flying: usize,
+    /// Bodies frozen once settled.
+    pub frozen: usize,
+}
+
 /// One body of a [`World`] for [`ContactWorld::from_world`]: its pose, mass and whether it is
 /// fixed come from the world.
 #[derive(Clone, Debug)]
@@ -175,7 +186,7 @@ struct Entry {
     frozen: bool,
     /// Its blast loading has ended: it flies against still air.
     free: bool,
-    /// It touched nothing at the last [`ContactWorld::settle`]: air drag acts on it.
+    /// It touched nothing at the last [`ContactWorld::settle`] (spin damping of still air).
     flying: bool,
 }
 
@@ -282,6 +293,7 @@ impl ContactWorld {
         // Shards are millimetres thick and centimetres across: rapier's tolerances (allowed
         // penetration, prediction distance, sleep speed) scaled to 10 cm, not 1 m.
         physics.integration_parameters.length_unit = params.length_unit;
+        physics.integration_parameters.num_solver_iterations = params.substeps;
         // Speculative contacts ahead of every body, so that a landing shard meets the
         // floor's contact before it is in the floor.
         physics
@@ -575,7 +587,7 @@ impl ContactWorld {
     /// own step, s), the world first advances the blast over the same `dt` in steps of at most
     /// `loading`, at rapier's poses, and the impulses it gives each body over them go into its
     /// rapier body; the world's loading stops early once it has ended. Then the still-air drag
-    /// of `world` on every free body that touches nothing. Returns the time stepped.
+    /// of `world` on every free body, flying or sliding. Returns the time stepped.
     ///
     /// # Errors
     /// [`ContactError::Blast`] when `world` refuses a step or a linked body;
@@ -695,10 +707,13 @@ impl ContactWorld {
         Ok(dt)
     }
 
-    /// Still-air drag on every awake body whose loading has ended and that touches nothing, as
+    /// Still-air drag on every awake body whose loading has ended, flying or sliding, as
     /// `world` applies it without contacts (blast-core's `sim` docs):
-    /// `−damping · ½ ρ C_D A(v̂) |v| v` on the area projected along the flight, solved
-    /// implicitly over the step, as an impulse.
+    /// `−damping · ½ ρ C_D A(v̂) |v| v` on the area projected along the motion, solved
+    /// implicitly over the step, as an impulse. The air does not stop acting when a body
+    /// touches the floor: a shard skidding at 40 m/s on its face meets its edge's drag, and a
+    /// tumbling one its faces' (without it the default window's shards slid for 5.2 s and
+    /// 40 m, with it 3.9 s and 29 m).
     fn air_drag(&mut self, world: &World, dt: f64) -> Result<(), ContactError> {
         let p = world.params();
         if p.damping <= 0.0 {
@@ -709,7 +724,7 @@ impl ContactWorld {
             let BlastLink::World(index) = entry.blast else {
                 continue;
             };
-            if entry.fixed || entry.frozen || !entry.flying {
+            if entry.fixed || entry.frozen {
                 continue;
             }
             let body = &self.physics.bodies[entry.handle];
@@ -874,6 +889,23 @@ impl ContactWorld {
         self.bodies.is_empty()
     }
 
+    /// What the moving bodies are doing, as of the last [`Self::settle`]: how many are awake,
+    /// how many of those touch nothing, how many are frozen.
+    pub fn activity(&self) -> Activity {
+        let mut a = Activity::default();
+        for e in self.bodies.iter().filter(|e| !e.fixed) {
+            if e.frozen {
+                a.frozen += 1;
+            } else if !self.physics.bodies[e.handle].is_sleeping() {
+                a.awake += 1;
+                if e.flying {
+                    a.flying += 1;
+                }
+            }
+        }
+        a
+    }
+
     /// How many bodies have been frozen once settled.
     pub fn frozen_count(&self) -> usize {
         self.bodies.iter().filter(|e| e.frozen).count()
@@ -955,6 +987,31 @@ impl ContactWorld {
             }
             from_rapier(body.linvel()).length() < self.params.rest_speed
         })
+    }
+
+    /// Runs rapier's contact generation and solver on a pool of `threads` threads (the
+    /// `parallel` feature). Rapier's `enhanced-determinism` makes the result bit-identical for
+    /// any count, 1 included.
+    ///
+    /// # Errors
+    /// [`ContactError::InvalidParameter`] for 0 threads or more than 1,024, or when the
+    /// operating system refuses the threads.
+    #[cfg(feature = "parallel")]
+    pub fn set_threads(&mut self, threads: usize) -> Result<(), ContactError> {
+        if !(1..=1024).contains(&threads) {
+            return Err(ContactError::InvalidParameter {
+                name: "threads",
+                value: threads as f64,
+                expected: "an integer in [1, 1024]",
+            });
+        }
+        self.physics
+            .configure_thread_pool(threads)
+            .map_err(|_| ContactError::InvalidParameter {
+                name: "threads",
+                value: threads as f64,
+                expected: "a count the operating system can start",
+            })
     }
 
     /// The settings.

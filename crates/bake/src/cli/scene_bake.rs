@@ -33,6 +33,10 @@ pub struct BakeArgs {
     /// flight, about 10 times cheaper). Overrides the scene's `[simulation] contacts`.
     #[arg(long, value_name = "KIND", allow_hyphen_values = true)]
     pub contacts: Option<String>,
+    /// Threads of the contact simulation, 1 to 1024 (default: every core). The bytes are the
+    /// same for any count.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub threads: Option<String>,
     /// Print nothing but errors.
     #[arg(long)]
     pub quiet: bool,
@@ -88,6 +92,19 @@ impl BakeArgs {
                 "a number of seconds in (0, 60]",
             ));
         }
+        let threads = match self.threads.as_deref() {
+            None => None,
+            Some(t) => match t.parse::<usize>() {
+                Ok(n) if (1..=1024).contains(&n) => Some(n),
+                _ => {
+                    return Err(BakeError::argument(
+                        "--threads",
+                        t,
+                        "a thread count from 1 to 1024",
+                    ));
+                }
+            },
+        };
         let view = View::from_name(&self.view).ok_or_else(|| {
             BakeError::argument("--view", &self.view, "front, side, back or perspective")
         })?;
@@ -125,24 +142,35 @@ impl BakeArgs {
             seed: self.seed,
             fps: self.fps,
             duration: self.duration,
+            threads,
         };
         let show = !self.quiet && std::io::stderr().is_terminal();
         let bar = if show {
             let b = indicatif::ProgressBar::new(1000);
             b.set_style(
                 indicatif::ProgressStyle::with_template(
-                    "{msg:>10} [{bar:40}] {percent:>3}% {elapsed_precise}",
+                    "{msg:<44} [{bar:30}] {percent:>3}% {elapsed_precise}",
                 )
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
                 .progress_chars("=> "),
             );
-            b.set_message("simulating");
+            b.set_message("fracture");
             b
         } else {
             indicatif::ProgressBar::hidden()
         };
-        let baked = pipeline::simulate(&scene, &overrides, |f| {
-            bar.set_position((f * 1000.0) as u64)
+        let baked = pipeline::simulate_with(&scene, &overrides, |p| {
+            bar.set_position((p.fraction * 1000.0) as u64);
+            bar.set_message(match p.phase {
+                pipeline::Phase::Fracture => "fracture".to_string(),
+                phase => format!(
+                    "{} {:.2} s, {} awake, {} at rest",
+                    phase.name(),
+                    p.time,
+                    p.awake,
+                    p.frozen
+                ),
+            });
         });
         bar.finish_and_clear();
         let baked = baked?;

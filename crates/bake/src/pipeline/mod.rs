@@ -50,7 +50,7 @@ mod simulate;
 pub use document::{flat_render_mesh, rest_document};
 pub use expand::{MAX_CHARGES, charge};
 pub use materials::material;
-pub use simulate::{LOADING_CONTACT_DT, simulate};
+pub use simulate::{LOADING_CONTACT_DT, Phase, Progress, simulate, simulate_with};
 
 /// Settings of [`simulate()`] that override the scene's own.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -61,6 +61,9 @@ pub struct Overrides {
     pub fps: Option<f64>,
     /// Animation length, s.
     pub duration: Option<f64>,
+    /// Threads of the contact simulation, ≥ 1 (default: every core the system offers). The
+    /// bytes are the same for any count.
+    pub threads: Option<usize>,
 }
 
 /// One body of a baked animation.

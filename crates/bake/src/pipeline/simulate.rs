@@ -21,7 +21,48 @@ const REST_HOLD: f64 = 0.25;
 /// rapier's last step, and rapier gets each body's summed impulse (see `crate::contacts`).
 pub const LOADING_CONTACT_DT: f64 = 5e-4;
 
-/// Runs `scene` into a baked animation.
+/// What a bake is doing ([`Progress::phase`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Growing the crack patterns and building the bodies.
+    Fracture,
+    /// The blast still loads some body.
+    Loading,
+    /// The loading is over and some awake body touches nothing (in the air).
+    Flight,
+    /// Every awake body touches something: they slide, tumble and come to rest.
+    Settling,
+}
+
+impl Phase {
+    /// Its name, as the progress bar shows it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Fracture => "fracture",
+            Self::Loading => "loading",
+            Self::Flight => "flight",
+            Self::Settling => "settling",
+        }
+    }
+}
+
+/// Where a bake stands, after each animation sample ([`simulate_with`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    /// Samples done over samples at most, 0 to 1 (1 once it has ended, at rest or not).
+    pub fraction: f64,
+    /// Simulated time, s.
+    pub time: f64,
+    /// What it is doing.
+    pub phase: Phase,
+    /// Moving bodies awake: neither asleep (still waiting for the blast) nor frozen (at rest).
+    /// Without contacts, every moving body the blast has struck.
+    pub awake: usize,
+    /// Moving bodies frozen once at rest (contacts only).
+    pub frozen: usize,
+}
+
+/// Runs `scene` into a baked animation; `progress` gets the fraction of the samples done.
 ///
 /// # Errors
 /// A [`BakeError`] naming the scene file or mesh file and the problem; nothing is written.
@@ -30,11 +71,32 @@ pub fn simulate(
     overrides: &Overrides,
     mut progress: impl FnMut(f64),
 ) -> Result<Baked, BakeError> {
+    simulate_with(scene, overrides, |p| progress(p.fraction))
+}
+
+/// [`simulate`], with what the bake is doing after each sample (its [`Phase`] and how many
+/// bodies are awake), for a progress bar that tells a user what a long bake is busy with.
+///
+/// # Errors
+/// As [`simulate`].
+pub fn simulate_with(
+    scene: &LoadedScene,
+    overrides: &Overrides,
+    mut progress: impl FnMut(Progress),
+) -> Result<Baked, BakeError> {
     // A scene built or changed in code gets the same checks as one read from a file.
     scene.check()?;
     let t0 = Instant::now();
     let sim_spec = &scene.scene.simulation;
     let (fps, duration, seed) = settings(scene, overrides)?;
+    let threads = threads(overrides)?;
+    progress(Progress {
+        fraction: 0.0,
+        time: 0.0,
+        phase: Phase::Fracture,
+        awake: 0,
+        frozen: 0,
+    });
     let charges = charges_of(scene)?;
     let world = World::with_charges(&charges, sim_params(sim_spec))
         .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
@@ -65,6 +127,8 @@ pub fn simulate(
             setups,
             scene.scene.ground.as_ref(),
             sim_spec.contacts,
+            sim_spec.substeps,
+            threads,
         )?;
         let (times, summary) = run_contacts(
             scene,
@@ -110,6 +174,17 @@ fn settings(scene: &LoadedScene, overrides: &Overrides) -> Result<(f64, f64, u64
     Ok((fps, duration, seed))
 }
 
+/// The contact simulation's thread count: the override, else every core the system offers.
+fn threads(overrides: &Overrides) -> Result<usize, BakeError> {
+    match overrides.threads {
+        Some(n) if !(1..=1024).contains(&n) => {
+            Err(BakeError::argument("threads", n, "an integer in [1, 1024]"))
+        }
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
+}
+
 /// The world's parameters from the scene's `[simulation]` table.
 fn sim_params(sim_spec: &SimulationSpec) -> SimParams {
     let mut params = SimParams::DEFAULT;
@@ -133,7 +208,7 @@ fn run_ballistic(
     world: &mut World,
     bodies: &mut [BakedBody],
     times: &[f64],
-    progress: &mut impl FnMut(f64),
+    progress: &mut impl FnMut(Progress),
 ) -> Result<(), BakeError> {
     let sim_spec = &scene.scene.simulation;
     let mut loaded_seen = vec![false; bodies.len()];
@@ -160,7 +235,27 @@ fn run_ballistic(
                 .unwrap_or_default();
             b.poses.push(pose);
         }
-        progress((k + 1) as f64 / times.len() as f64);
+        let awake = bodies
+            .iter()
+            .filter_map(|b| b.world_index)
+            .filter(|&id| {
+                !matches!(
+                    world.loading_status(id),
+                    Ok(blast_core::loading::LoadingStatus::Waiting) | Err(_)
+                )
+            })
+            .count();
+        progress(Progress {
+            fraction: (k + 1) as f64 / times.len() as f64,
+            time: t,
+            phase: if world.all_loaded() {
+                Phase::Flight
+            } else {
+                Phase::Loading
+            },
+            awake,
+            frozen: 0,
+        });
     }
     Ok(())
 }
@@ -207,7 +302,7 @@ fn run_contacts(
     contact: &mut ContactWorld,
     bodies: &mut [BakedBody],
     times: &[f64],
-    progress: &mut impl FnMut(f64),
+    progress: &mut impl FnMut(Progress),
 ) -> Result<(Vec<f64>, ContactSummary), BakeError> {
     let sim_spec = &scene.scene.simulation;
     let mut time = 0.0;
@@ -271,7 +366,21 @@ fn run_contacts(
         if loaded_at_sample.is_none() && world.all_loaded() {
             loaded_at_sample = Some(k);
         }
-        progress((k + 1) as f64 / times.len() as f64);
+        let activity = contact.activity();
+        let mut report = Progress {
+            fraction: (k + 1) as f64 / times.len() as f64,
+            time: t,
+            phase: if !world.all_loaded() {
+                Phase::Loading
+            } else if activity.flying > 0 {
+                Phase::Flight
+            } else {
+                Phase::Settling
+            },
+            awake: activity.awake,
+            frozen: activity.frozen,
+        };
+        progress(report);
         if world.all_loaded() && contact.all_slow() {
             let (first, since) = *slow_since.get_or_insert((k, t));
             if t - since >= REST_HOLD - 1e-9 {
@@ -281,7 +390,8 @@ fn run_contacts(
                 for b in bodies.iter_mut() {
                     b.poses.truncate(first + 1);
                 }
-                progress(1.0);
+                report.fraction = 1.0;
+                progress(report);
                 rest_time = Some(since);
                 break;
             }
@@ -369,10 +479,16 @@ mod tests {
             assert!(pose.position.x.abs() < 1e-12 && pose.position.z.abs() < 1e-12);
         }
         assert_eq!(bodies[0].loading_finished, None);
-        // Progress after every sample, ending at 1.
+        // Progress after every sample, ending at 1; no body struck, so none awake.
         assert_eq!(calls.len(), times.len());
-        assert_eq!(calls.last(), Some(&1.0));
-        assert!(calls.windows(2).all(|w| w[0] < w[1]));
+        let fractions: Vec<f64> = calls.iter().map(|p| p.fraction).collect();
+        assert_eq!(fractions.last(), Some(&1.0));
+        assert!(fractions.windows(2).all(|w| w[0] < w[1]));
+        assert!(
+            calls
+                .iter()
+                .all(|p| p.awake == 0 && p.phase == Phase::Loading)
+        );
     }
 
     #[test]
@@ -463,9 +579,27 @@ mod tests {
             "ground",
             "duration = 5.0\n",
         );
-        let b = simulate(&s, &Overrides::default(), |_| {}).unwrap();
+        let mut reports = Vec::new();
+        let b = simulate_with(&s, &Overrides::default(), |p| reports.push(p)).unwrap();
         let summary = b.contacts.as_ref().unwrap();
         let rest = summary.rest_time.expect("the cube comes to rest");
+        // The progress tells the phases in order: the fracture (set-up), the loading, the
+        // flight, the settling; at the end nothing is awake, the cube frozen or asleep.
+        let first = |phase| reports.iter().position(|p| p.phase == phase);
+        let order = [
+            Phase::Fracture,
+            Phase::Loading,
+            Phase::Flight,
+            Phase::Settling,
+        ]
+        .map(first);
+        assert!(order.iter().all(Option::is_some), "{order:?}");
+        assert!(order.windows(2).all(|w| w[0] < w[1]), "{order:?}");
+        let flight = &reports[order[2].unwrap()];
+        assert_eq!(flight.awake, 1);
+        let last = reports.last().unwrap();
+        assert_eq!((last.fraction, last.awake), (1.0, 0), "{last:?}");
+        assert!((last.time - rest).abs() < 0.3, "{last:?}");
         // The animation ends at the first sample of the rest.
         assert_eq!(b.times.last(), Some(&rest));
         assert_eq!(summary.energy.len(), b.times.len());
@@ -529,6 +663,7 @@ mod tests {
             seed: Some(9),
             fps: Some(24.0),
             duration: Some(2.0),
+            ..Overrides::default()
         };
         assert_eq!(settings(&s, &seeded).unwrap(), (24.0, 2.0, 9));
         // The scene's own: 60 fps, 1 s without contacts, seed 1.
