@@ -11,7 +11,8 @@
 //!
 //! Each is timed once (a whole bake is seconds to minutes; the machine is shared: compare
 //! the ratios, which come from the same run). With `SCALE_BENCH_QUICK=1` the tower stops at
-//! 4×4 bays. Each line also gives the `.glb`'s size.
+//! 4×4 bays; with `SCALE_BENCH_ONLY=window|facade|pile|tower` it runs that part alone. Each
+//! bake's line also gives the `.glb`'s size.
 //!
 //! Run with `cargo bench -p bake --bench scale`.
 
@@ -101,8 +102,8 @@ fn tower(storeys: u32, bays: u32) -> LoadedScene {
     scene
 }
 
-/// A pile of `shards` dropped onto the floor: each in a 0.6 m square column, stacked 2 cm
-/// apart, turned by a fixed pseudo-random rotation, as the shard's compound (`cuboids`
+/// A pile of `shards` dropped onto the floor: on a grid of 10 × 10 columns in layers,
+/// overlapping once they fall, each turned by a fixed rotation, as the shard's compound (`cuboids`
 /// false) or as a cuboid of its box with its mass properties (`cuboids` true). Steps at the
 /// bake's step until 2 s; returns (wall s, awake body-steps).
 fn pile(shards: &[fracture::PaneShard], thickness: f64, cuboids: bool) -> (f64, u64) {
@@ -114,9 +115,11 @@ fn pile(shards: &[fracture::PaneShard], thickness: f64, cuboids: bool) -> (f64, 
         // A fixed sequence of turns (the golden angle), not a random one: the same in both piles.
         let axis = DVec3::new((k * 2.399).cos(), 0.7, (k * 2.399).sin()).normalize();
         let rotation = DQuat::from_axis_angle(axis, k * 1.3);
-        let x = 0.6 * ((k * 0.618_034) % 1.0) - 0.3;
-        let z = 0.6 * ((k * 0.381_966 + 0.5) % 1.0) - 0.3;
-        let pose = Pose::new(DVec3::new(x, 0.1 + 0.02 * k, z), rotation);
+        // A 10 × 10 grid 8 cm apart (closer than a shard is wide), layers 3 cm apart.
+        let (col, layer) = (i % 100, i / 100);
+        let x = 0.08 * (col % 10) as f64 - 0.36;
+        let z = 0.08 * (col / 10) as f64 - 0.36;
+        let pose = Pose::new(DVec3::new(x, 0.1 + 0.03 * layer as f64, z), rotation);
         let mut setup =
             BodySetup::shard(shard, thickness, pose, i as u32, BlastLink::None).unwrap();
         if cuboids {
@@ -147,54 +150,71 @@ fn main() {
     let quick = std::env::var_os("SCALE_BENCH_QUICK").is_some();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     println!("scale bench ({cores} cores; each timed once)");
+    let only = std::env::var("SCALE_BENCH_ONLY").ok();
+    let part = |name: &str| only.as_deref().is_none_or(|o| o == name);
 
-    let window = LoadedScene::open("window").unwrap();
-    let (one, _) = bake(&window, Some(1));
-    let (all, baked) = bake(&window, None);
-    println!(
-        "  window: {all:.2} s on {cores} threads ({:.2}× its {one:.2} s on one), target ≤ 2 s: {}; {}",
-        all / one,
-        verdict(all, 2.0),
-        describe(&baked)
-    );
+    if part("window") {
+        let window = LoadedScene::open("window").unwrap();
+        let (one, _) = bake(&window, Some(1));
+        let (all, baked) = bake(&window, None);
+        println!(
+            "  window: {all:.2} s on {cores} threads ({:.2}× its {one:.2} s on one), target ≤ 2 s: {}; {}",
+            all / one,
+            verdict(all, 2.0),
+            describe(&baked)
+        );
+    }
 
-    let facade = LoadedScene::open("facade").unwrap();
-    let (t, baked) = bake(&facade, None);
-    println!(
-        "  facade: {t:.2} s, target ≤ 30 s: {}; {}",
-        verdict(t, 30.0),
-        describe(&baked)
-    );
+    if part("facade") {
+        let facade = LoadedScene::open("facade").unwrap();
+        let (t, baked) = bake(&facade, None);
+        println!(
+            "  facade: {t:.2} s, target ≤ 30 s: {}; {}",
+            verdict(t, 30.0),
+            describe(&baked)
+        );
+    }
 
-    // The pile: the shards of a 0.6 m × 0.5 m pane of 6 mm glass, cracked at 1.5 cm.
-    let params = FractureParams {
-        crack_length: 0.015,
-        origins: vec![DVec2::new(0.3, 0.25)],
-        ..FractureParams::DEFAULT
-    };
-    let slab = ShatterParams {
-        thickness: 0.006,
-        ..ShatterParams::DEFAULT
-    };
-    let shattered = shatter(&Outline::rectangle(0.6, 0.5).unwrap(), &params, &slab).unwrap();
-    let shards: Vec<_> = shattered
-        .shards
-        .into_iter()
-        .filter(|s| !is_speck(s))
-        .collect();
-    let (tc, nc) = pile(&shards, 0.006, false);
-    let (tb, nb) = pile(&shards, 0.006, true);
-    let (per_c, per_b) = (tc / nc as f64, tb / nb as f64);
-    println!(
-        "  pile of {} shards, 2 s: compounds {:.2} µs per awake body-step ({nc} body-steps, {tc:.2} s), \
+    if part("pile") {
+        // The pile: the shards of a 0.6 m × 0.5 m pane of 6 mm glass, cracked from nine points.
+        // Nine crack trees with the paper's variations: a few hundred shards.
+        let params = FractureParams {
+            crack_length: 0.012,
+            origins: (0..9)
+                .map(|k| DVec2::new(0.1 + 0.2 * (k % 3) as f64, 0.1 + 0.15 * (k / 3) as f64))
+                .collect(),
+            angle_variation_deg: 10.0,
+            wiggle_probability: 0.2,
+            wiggle_angle_deg: 15.0,
+            ..FractureParams::DEFAULT
+        };
+        let slab = ShatterParams {
+            thickness: 0.006,
+            ..ShatterParams::DEFAULT
+        };
+        let shattered = shatter(&Outline::rectangle(0.6, 0.5).unwrap(), &params, &slab).unwrap();
+        let shards: Vec<_> = shattered
+            .shards
+            .into_iter()
+            .filter(|s| !is_speck(s))
+            .collect();
+        let (tc, nc) = pile(&shards, 0.006, false);
+        let (tb, nb) = pile(&shards, 0.006, true);
+        let (per_c, per_b) = (tc / nc as f64, tb / nb as f64);
+        println!(
+            "  pile of {} shards, 2 s: compounds {:.2} µs per awake body-step ({nc} body-steps, {tc:.2} s), \
          cuboids {:.2} µs ({nb}, {tb:.2} s): {:.2}×, target ≤ 1.5×: {}",
-        shards.len(),
-        per_c * 1e6,
-        per_b * 1e6,
-        per_c / per_b,
-        verdict(per_c / per_b, 1.5)
-    );
+            shards.len(),
+            per_c * 1e6,
+            per_b * 1e6,
+            per_c / per_b,
+            verdict(per_c / per_b, 1.5)
+        );
+    }
 
+    if !part("tower") {
+        return;
+    }
     let sizes: &[(u32, u32)] = if quick {
         &[(1, 1), (2, 2), (4, 4)]
     } else {

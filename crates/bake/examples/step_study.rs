@@ -10,7 +10,7 @@
 use std::time::Instant;
 
 use bake::scene::LoadedScene;
-use bake::{Overrides, simulate};
+use bake::{Overrides, Phase, simulate_with};
 use blast_core::glam::DVec3;
 
 fn main() {
@@ -28,13 +28,20 @@ fn main() {
     loaded.scene.simulation.contact_dt = 1.0 / rate;
     loaded.scene.simulation.substeps = substeps;
     let t0 = Instant::now();
-    let baked = simulate(
+    // Wall time spent in each phase (set-up and fracture, loading, flight, settling).
+    let mut phases = [0.0; 4];
+    let mut last = (Instant::now(), Phase::Fracture);
+    let baked = simulate_with(
         &loaded,
         &Overrides {
             duration,
             ..Overrides::default()
         },
-        |_| {},
+        |p| {
+            let now = Instant::now();
+            phases[last.1 as usize] += (now - last.0).as_secs_f64();
+            last = (now, p.phase);
+        },
     )
     .expect("the bake runs");
     let wall = t0.elapsed().as_secs_f64();
@@ -83,6 +90,13 @@ fn main() {
         dipper.1,
         dipper.2 * 1e3
     );
+    println!(
+        "  wall by phase: fracture {:.2} s, loading {:.2} s, flight {:.2} s, settling {:.2} s",
+        phases[0], phases[1], phases[2], phases[3]
+    );
+    if let Some(k) = summary.and_then(|s| s.loaded_at_sample) {
+        println!("  loading over at {:.3} s", baked.times[k]);
+    }
     match summary.and_then(|s| s.rest_time) {
         Some(t) => println!("  at rest after {t:.2} s"),
         None => {

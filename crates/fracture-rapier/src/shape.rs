@@ -176,6 +176,41 @@ impl Shape {
         }
     }
 
+    /// Rapier's shape for this one, as a collider takes it: the shape in its own frame and
+    /// that frame's pose in the body's. The same solid as [`Self::to_shared_shape`], without
+    /// a compound where one shape will do: an off-centre cuboid (a debris box, a sliver's
+    /// box) is a cuboid posed at its centre, and a shard of one convex piece is that piece's
+    /// hull. A compound costs rapier a traversal of its parts and their boxes at every step.
+    ///
+    /// # Errors
+    /// As [`Self::to_shared_shape`].
+    pub fn to_collider_shape(
+        &self,
+        sliver_area: f64,
+    ) -> Result<(SharedShape, RapierPose), ColliderError> {
+        let boxed = |lo: DVec3, hi: DVec3| {
+            let half = 0.5 * (hi - lo);
+            (
+                SharedShape::cuboid(half.x, half.y, half.z),
+                RapierPose::from_translation(to_rapier(0.5 * (lo + hi))),
+            )
+        };
+        Ok(match self {
+            Shape::Cuboid { centre, half } => boxed(*centre - *half, *centre + *half),
+            Shape::Pieces(pieces) if is_sliver(pieces, sliver_area) => {
+                let (lo, hi) = bounds(pieces);
+                boxed(lo, hi)
+            }
+            Shape::Pieces(pieces) if pieces.len() == 1 => {
+                let points: Vec<Vector> = pieces[0].iter().map(|&p| to_rapier(p)).collect();
+                let hull = SharedShape::convex_hull(&points)
+                    .ok_or(ColliderError::PieceHull { piece: 0 })?;
+                (hull, RapierPose::IDENTITY)
+            }
+            _ => (self.to_shared_shape(sliver_area)?, RapierPose::IDENTITY),
+        })
+    }
+
     /// Rapier's shape for this one: a cuboid (a compound of one when off-centre), a compound
     /// of convex hulls (one per piece; a sliver under `sliver_area` m² as its box), a convex
     /// hull, or a triangle mesh.

@@ -396,9 +396,9 @@ impl ContactWorld {
         recorded: (f64, DVec3),
     ) -> Result<usize, ContactError> {
         let index = self.bodies.len();
-        let shape = setup
+        let (shape, shape_pose) = setup
             .shape
-            .to_shared_shape(self.params.sliver_area)
+            .to_collider_shape(self.params.sliver_area)
             .map_err(|reason| ContactError::Collider {
                 body: index,
                 reason,
@@ -416,6 +416,7 @@ impl ContactWorld {
             .translation(to_rapier(setup.pose.position))
             .rotation(to_rapier(setup.pose.rotation.to_scaled_axis()));
         let mut collider = ColliderBuilder::new(shape)
+            .position(shape_pose)
             .contact_skin(self.params.contact_skin)
             .friction(self.params.friction)
             .restitution(self.params.restitution);
@@ -433,10 +434,14 @@ impl ContactWorld {
                 ));
             }
             Some(m) => {
-                let mass = match self.params.inertia {
+                let mut mass = match self.params.inertia {
                     InertiaConversion::Rescaled => mass_properties_to_rapier(m),
                     InertiaConversion::Direct => mass_properties_to_rapier_direct(m),
                 };
+                // A collider's mass properties are in its own frame: the body's centre of
+                // mass seen from a collider posed off the body's origin (the rotation is
+                // the identity, so the principal axes stay).
+                mass.local_com -= shape_pose.translation;
                 collider = collider
                     .mass_properties(mass)
                     .collision_groups(InteractionGroups::new(

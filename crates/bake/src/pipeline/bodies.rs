@@ -48,11 +48,11 @@ pub(super) fn add_bodies(
     charges: &[(Charge, f64)],
     world: World,
     seed: u64,
+    threads: usize,
 ) -> Result<Bodies, BakeError> {
     let mut builder = Builder {
         scene,
         charges,
-        seed,
         mesh_keys: Vec::new(),
         pane_count: 0,
         out: Bodies {
@@ -64,17 +64,93 @@ pub(super) fn add_bodies(
             fracture_s: 0.0,
         },
     };
-    for inst in &expand(scene) {
-        builder.add(inst)?;
+    let instances = expand(scene);
+    let tf = Instant::now();
+    let mut fractured = fracture_panes(scene, charges, seed, &instances, threads);
+    builder.out.fracture_s = tf.elapsed().as_secs_f64();
+    for (inst, pane) in instances.iter().zip(fractured.iter_mut()) {
+        builder.add(inst, pane.take())?;
     }
     Ok(builder.out)
+}
+
+/// What a pane's fracture gives: its report and its shards (`None` when it holds).
+type Fractured = Result<(PaneReport, Option<Vec<ShardBody>>), BakeError>;
+
+/// The fracture of every pane among `instances` that may break (`None` for the others, in
+/// the same order), the panes shared out among `threads` threads: each pane's pattern, field
+/// and shards depend on the pane, the charges and the seed alone, so the results are the same
+/// for any thread count.
+fn fracture_panes(
+    scene: &LoadedScene,
+    charges: &[(Charge, f64)],
+    seed: u64,
+    instances: &[Instance<'_>],
+    threads: usize,
+) -> Vec<Option<Fractured>> {
+    let job = |inst: &Instance<'_>| -> Option<Fractured> {
+        let spec = inst.spec;
+        if !matches!(spec.shape, ShapeSpec::Pane { .. }) || spec.fixed {
+            return None;
+        }
+        let material = match material_of(scene, inst) {
+            Ok(m) => m,
+            Err(e) => return Some(Err(e)),
+        };
+        let density = spec.density.unwrap_or(density(material));
+        Some(fracture_pane(&PaneJob {
+            scene,
+            name: inst.name.as_str(),
+            spec,
+            pose: &inst.pose,
+            charges,
+            seed,
+            density,
+            material,
+            interior: INTERIOR,
+        }))
+    };
+    let panes: Vec<usize> = (0..instances.len())
+        .filter(|&i| matches!(instances[i].spec.shape, ShapeSpec::Pane { .. }))
+        .collect();
+    let mut out: Vec<Option<Fractured>> = (0..instances.len()).map(|_| None).collect();
+    let workers = threads.clamp(1, panes.len().max(1));
+    if workers == 1 || cfg!(not(feature = "parallel")) {
+        for &i in &panes {
+            out[i] = job(&instances[i]);
+        }
+        return out;
+    }
+    // Worker w takes panes w, w + workers, …; the results go back to their places.
+    let results: Vec<Vec<(usize, Option<Fractured>)>> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..workers)
+            .map(|w| {
+                let (panes, job) = (&panes, &job);
+                s.spawn(move || {
+                    panes
+                        .iter()
+                        .skip(w)
+                        .step_by(workers)
+                        .map(|&i| (i, job(&instances[i])))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
+    for (i, r) in results.into_iter().flatten() {
+        out[i] = r;
+    }
+    out
 }
 
 /// What [`add_bodies`] keeps between objects.
 struct Builder<'a> {
     scene: &'a LoadedScene,
     charges: &'a [(Charge, f64)],
-    seed: u64,
     /// Per render mesh: the shape and material of the whole objects that share it (empty for
     /// a shard's own mesh).
     mesh_keys: Vec<String>,
@@ -84,8 +160,9 @@ struct Builder<'a> {
 }
 
 impl Builder<'_> {
-    /// Adds one object: its shards when it is a pane that breaks, else the whole object.
-    fn add(&mut self, inst: &Instance<'_>) -> Result<(), BakeError> {
+    /// Adds one object: its shards when it is a pane that breaks (`fractured`: its fracture,
+    /// [`fracture_panes`]), else the whole object.
+    fn add(&mut self, inst: &Instance<'_>, fractured: Option<Fractured>) -> Result<(), BakeError> {
         let scene = self.scene;
         let spec = inst.spec;
         let mesh = object_mesh(scene, spec)?;
@@ -104,19 +181,11 @@ impl Builder<'_> {
         let material = material_of(scene, inst)?;
         let density = spec.density.unwrap_or(density(material));
         if is_pane && !spec.fixed {
-            let tf = Instant::now();
-            let (report, shards) = fracture_pane(&PaneJob {
-                scene,
-                name: inst.name.as_str(),
-                spec,
-                pose: &inst.pose,
-                charges: self.charges,
-                seed: self.seed,
-                density,
-                material,
-                interior: INTERIOR,
-            })?;
-            self.out.fracture_s += tf.elapsed().as_secs_f64();
+            let (report, shards) = fractured.ok_or_else(|| BakeError::Collider {
+                scene: scene.source.clone(),
+                at: inst.name.clone(),
+                reason: "the pane was not fractured".into(),
+            })??;
             self.out.panes.push(report);
             if let Some(shards) = shards {
                 return self.add_shards(inst, shards);
@@ -281,7 +350,7 @@ mod tests {
         let scene = scene_of(objects);
         let charges = charges_of(&scene)?;
         let world = World::with_charges(&charges, SimParams::DEFAULT).unwrap();
-        add_bodies(&scene, &charges, world, 1)
+        add_bodies(&scene, &charges, world, 1, 2)
     }
 
     #[test]

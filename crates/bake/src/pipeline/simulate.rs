@@ -28,9 +28,9 @@ pub enum Phase {
     Fracture,
     /// The blast still loads some body.
     Loading,
-    /// The loading is over and some awake body touches nothing (in the air).
+    /// The loading is over and most awake bodies touch nothing: they are in the air.
     Flight,
-    /// Every awake body touches something: they slide, tumble and come to rest.
+    /// Most awake bodies touch something: they slide, tumble, bounce and come to rest.
     Settling,
 }
 
@@ -107,7 +107,7 @@ pub fn simulate_with(
         setups,
         panes,
         fracture_s,
-    } = add_bodies(scene, &charges, world, seed)?;
+    } = add_bodies(scene, &charges, world, seed, threads)?;
     let mut timings = Timings {
         fracture: fracture_s,
         ..Timings::default()
@@ -372,7 +372,7 @@ fn run_contacts(
             time: t,
             phase: if !world.all_loaded() {
                 Phase::Loading
-            } else if activity.flying > 0 {
+            } else if 2 * activity.flying > activity.awake {
                 Phase::Flight
             } else {
                 Phase::Settling
