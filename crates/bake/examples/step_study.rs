@@ -5,7 +5,8 @@
 //! ended from where they started, horizontally: median, 90th percentile, largest).
 //!
 //! `cargo run --release -p bake --example step_study -- SCENE STEPS_PER_SECOND SUBSTEPS [DURATION]`
-//! (e.g. `window 120 4`). The README's table of steps was made with it.
+//! (e.g. `window 120 4`); `SEED=N` in the environment sets the crack-pattern seed. The
+//! README's table of steps was made with it.
 
 use std::time::Instant;
 
@@ -35,6 +36,7 @@ fn main() {
         &loaded,
         &Overrides {
             duration,
+            seed: std::env::var("SEED").ok().map(|s| s.parse().expect("SEED: an integer")),
             ..Overrides::default()
         },
         |p| {
@@ -112,7 +114,11 @@ fn main() {
             let shards = speeds.iter().filter(|s| s.1).count();
             let airborne = speeds.iter().filter(|s| s.2 > 0.05).count();
             let fast = speeds.iter().filter(|s| s.0 > 1.0).count();
-            let q = |f: f64| speeds[((speeds.len() - 1) as f64 * f) as usize].0;
+            let q = |f: f64| {
+                speeds
+                    .get((speeds.len().max(1) - 1) * (100.0 * f) as usize / 100)
+                    .map_or(0.0, |s| s.0)
+            };
             println!(
                 "    {shards} shards, {airborne} above 5 cm, {fast} faster than 1 m/s; speed median {:.3}, 90 % {:.3}, max {:.3}",
                 q(0.5),

@@ -368,9 +368,10 @@ pub struct SimulationSpec {
     /// Time step once every body is ballistic, s, without contacts. Default 1e-3.
     pub ballistic_dt: f64,
     /// Time step of the contact solver once every body has finished loading, s (rapier's
-    /// narrow phase runs once a step). Default 1/240 with 2 [`Self::substeps`]: no shard of
-    /// the default window dips more than 1 cm into the floor on landing, for half the cost
-    /// of 1/480; at 1/120 they dip up to 4 cm (the README's table of steps).
+    /// narrow phase runs once a step). Default 1/320 with 2 [`Self::substeps`]: no shard of
+    /// the default window dips more than 8 mm into the floor on landing (four seeds), for
+    /// 0.6 of the cost of 1/480 with 4; at 1/240 they dip up to 12 mm, at 1/120 up to 4 cm
+    /// (the README's table of steps).
     pub contact_dt: f64,
     /// Solver substeps in each contact step, 1 to 64 (rapier solves and integrates the
     /// step's contacts this many times; the narrow phase runs once a step). Default 2.
@@ -397,7 +398,7 @@ impl Default for SimulationSpec {
         Self {
             dt: 2e-5,
             ballistic_dt: 1e-3,
-            contact_dt: 1.0 / 240.0,
+            contact_dt: 1.0 / 320.0,
             substeps: 2,
             contacts: Contacts::Full,
             duration: None,

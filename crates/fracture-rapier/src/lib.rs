@@ -158,4 +158,5 @@ pub use shape::{
     COLLIDER_TOLERANCE, MAX_PIECE_CORNERS, SPECK_AREA, Shape, is_speck, pane_shard_pieces,
     shard_pieces, shard_pieces_with,
 };
-pub use world::{Activity, BlastLink, BodySetup, ContactWorld, DEBRIS_MASS, WorldBody, debris_box};
+pub use world::{
+    Activity, BlastLink, BodySetup, ContactWorld, DEBRIS_MASS, DEBRIS_SOFT_CCD, SWEPT_SPEED, WorldBody, debris_box};

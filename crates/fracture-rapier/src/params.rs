@@ -26,8 +26,7 @@ pub const SOFT_CCD: f64 = 0.05;
 pub const LENGTH_UNIT: f64 = 0.1;
 /// How far ahead contacts are predicted, m: a shard landing at 5 m/s covers 2 cm per step of
 /// 1/240 s, and a rocking shard's far corner more, so it meets the floor's contact before it
-/// is in the floor. At steps of 1/240 s no shard of the default window dips more than 8 mm
-/// into the floor with 4 cm (10 mm with 2 cm).
+/// is in the floor (3 to 6 cm gave the same dips at steps of 1/240 s; 2 cm deeper ones).
 pub const PREDICTION: f64 = 0.04;
 /// Every collider's contact skin, m: contacts start this far out, which keeps thin prisms from
 /// sinking into the ground. Resting shards float this far above it.

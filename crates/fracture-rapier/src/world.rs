@@ -33,10 +33,18 @@ const DEBRIS: Group = Group::GROUP_4;
 pub const DEBRIS_MASS: f64 = 0.02;
 
 /// Debris leaving the blast faster than this, m/s, is swept (rapier's CCD) from then on: at
-/// 60 m/s a body covers 0.125 m in a step of 1/480 s, and a small shard at 140 m/s would
-/// cross a 0.2 m wall in one (slower ones meet the wall's speculative contacts first). The
+/// 60 m/s a body covers 0.25 m in a step of 1/240 s, and a small shard at 140 m/s would
+/// cross a 0.2 m wall in one (slower ones meet the wall's speculative contacts first,
+/// [`DEBRIS_SOFT_CCD`]). The
 /// sweeps cost: every debris body swept took the default window's bake from 4.1 s to 6.7 s.
 pub const SWEPT_SPEED: f64 = 60.0;
+
+/// How far ahead rapier's soft CCD looks for a debris body's contacts, m: its contacts are
+/// predicted as far as it moves in a step, up to this (0.25 m: 60 m/s at steps of 1/240 s,
+/// where [`SWEPT_SPEED`] takes over). Debris meets only the ground and the fixed bodies, so the
+/// longer look costs few contacts; a 0.1 g sliver falling at 40 m/s dipped 26 mm into the
+/// floor with the shards' [`crate::SOFT_CCD`].
+pub const DEBRIS_SOFT_CCD: f64 = 0.25;
 
 /// The ground collider's `user_data` (shards carry their body index + 1, everything else 0).
 const GROUND_TAG: u128 = u128::MAX;
@@ -410,7 +418,11 @@ impl ContactWorld {
             // Asleep until the blast first loads it (or something awake touches it).
             RigidBodyBuilder::dynamic()
                 .sleeping(true)
-                .soft_ccd_prediction(self.params.soft_ccd)
+                .soft_ccd_prediction(if setup.debris {
+                    DEBRIS_SOFT_CCD.max(self.params.soft_ccd)
+                } else {
+                    self.params.soft_ccd
+                })
         };
         let builder = builder
             .translation(to_rapier(setup.pose.position))
