@@ -76,14 +76,18 @@ pub struct Simulated {
 
 /// Runs the blast simulation of `scene` into an animation through the bake code
 /// ([`bake::simulate`], then [`bake::Baked::to_document`]: the same document
-/// `bake` writes). `progress` receives the fraction done, 0 to 1.
+/// `bake` writes). `progress` receives where it stands after each sample: the fraction done,
+/// 0 to 1, the phase and the bodies awake.
 ///
 /// # Errors
 /// The bake's one-line message (bad scene, charge inside an object, unreadable mesh).
-pub fn simulate(scene: &LoadedScene, progress: impl FnMut(f64)) -> Result<Simulated, String> {
+pub fn simulate(
+    scene: &LoadedScene,
+    progress: impl FnMut(bake::Progress),
+) -> Result<Simulated, String> {
     let start = std::time::Instant::now();
-    let baked =
-        bake::simulate(scene, &bake::Overrides::default(), progress).map_err(|e| e.to_string())?;
+    let baked = bake::simulate_with(scene, &bake::Overrides::default(), progress)
+        .map_err(|e| e.to_string())?;
     let doc = baked.to_document();
     let pulses = baked.bodies.iter().map(|b| baked.pulses(b)).collect();
     let fragments = baked.bodies.iter().filter(|b| b.fragment).count();
@@ -140,6 +144,8 @@ pub struct BlastMode {
     pub export_dir: std::path::PathBuf,
     worker: Option<Worker<LoadedScene, Result<Simulated, String>>>,
     progress: Arc<std::sync::atomic::AtomicU32>,
+    /// What the running simulation is doing: its phase, simulated time and bodies awake.
+    phase: Arc<std::sync::Mutex<String>>,
     poses: Arc<Vec<NodeGpu>>,
     charges: Vec<(Vec3, f32)>,
     /// The simulated pulses, parallel to the document's nodes (empty for a preview or a file).
@@ -234,18 +240,30 @@ impl BlastMode {
         let scene = self.tuned_scene().ok_or("no scene loaded")?;
         let progress = self.progress.clone();
         progress.store(0, std::sync::atomic::Ordering::Relaxed);
+        let phase = self.phase.clone();
+        if let Ok(mut p) = phase.lock() {
+            p.clear();
+        }
         let worker = self.worker.get_or_insert_with(|| {
             let ctx = ctx.clone();
             let repaint = ctx.clone();
             Worker::spawn(
                 "blast simulation",
                 move |s: LoadedScene| {
-                    let mut last = 0u32;
-                    simulate(&s, |f| {
-                        let pct = (f.clamp(0.0, 1.0) * 100.0) as u32;
-                        if pct != last {
-                            last = pct;
+                    let mut last = (0u32, None);
+                    simulate(&s, |p| {
+                        let pct = (p.fraction.clamp(0.0, 1.0) * 100.0) as u32;
+                        if (pct, Some(p.phase)) != last {
+                            last = (pct, Some(p.phase));
                             progress.store(pct, std::sync::atomic::Ordering::Relaxed);
+                            if let Ok(mut text) = phase.lock() {
+                                *text = match p.phase {
+                                    bake::Phase::Fracture => "fracture".into(),
+                                    ph => {
+                                        format!("{} {:.2} s, {} awake", ph.name(), p.time, p.awake)
+                                    }
+                                };
+                            }
                             repaint.request_repaint();
                         }
                     })
@@ -265,6 +283,11 @@ impl BlastMode {
     /// Simulation progress, percent.
     pub fn progress(&self) -> u32 {
         self.progress.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// What the running simulation is doing (empty before its first report).
+    pub fn phase(&self) -> String {
+        self.phase.lock().map(|p| p.clone()).unwrap_or_default()
     }
 
     /// Messages from background work since the last call.

@@ -147,7 +147,10 @@ impl BlastMode {
                 self.show(doc, false);
             }
             let label = if self.busy() {
-                format!("Simulating… {}%", self.progress())
+                match self.phase() {
+                    phase if phase.is_empty() => format!("Simulating… {}%", self.progress()),
+                    phase => format!("Simulating… {}% ({phase})", self.progress()),
+                }
             } else {
                 "Simulate".into()
             };
