@@ -36,9 +36,11 @@ pub const CONTACT_SKIN: f64 = 1e-3;
 /// while a cuboid rests. Its mass properties stay the exact ones.
 pub const SLIVER_AREA: f64 = 1e-4;
 
-/// Rapier's solver substeps per step (its `num_solver_iterations`): the narrow phase runs once
-/// a step, the contact solve and the integration this many times on the step's contacts.
-pub const SUBSTEPS: usize = 4;
+/// Rapier's solver substeps per step (its `num_solver_iterations`, 4 by rapier's default): the
+/// narrow phase runs once a step, the contact solve and the integration this many times on
+/// the step's contacts. Two at steps of 1/320 s is what blast-fracture's scenes use (the
+/// crate docs give the dips measured).
+pub const SUBSTEPS: usize = 2;
 
 /// What moving bodies collide with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
