@@ -36,7 +36,9 @@ fn main() {
         &loaded,
         &Overrides {
             duration,
-            seed: std::env::var("SEED").ok().map(|s| s.parse().expect("SEED: an integer")),
+            seed: std::env::var("SEED")
+                .ok()
+                .map(|s| s.parse().expect("SEED: an integer")),
             ..Overrides::default()
         },
         |p| {

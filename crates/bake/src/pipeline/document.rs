@@ -334,15 +334,29 @@ pub(super) mod tests {
         let blob = g.blob.as_deref().unwrap();
         assert_eq!(g.nodes().count(), 4);
         let anim = g.animations().next().unwrap();
-        // Translation and rotation for each of the three moving bodies.
-        let channels: Vec<(usize, usize)> = anim
+        // Translation and rotation for each of the three moving bodies, with the keys that linear
+        // interpolation needs: the moving one goes in a straight line at a constant speed (its
+        // first and last samples); the stopping one too, but its four samples take fewer bytes
+        // than two keys with times of their own; the still one has its one sample.
+        let channels: Vec<(usize, Vec<f32>)> = anim
             .channels()
             .map(|c| {
-                let inputs = c.reader(|_| Some(blob)).read_inputs().unwrap().count();
+                let inputs = c.reader(|_| Some(blob)).read_inputs().unwrap().collect();
                 (c.target().node().index(), inputs)
             })
             .collect();
-        assert_eq!(channels, [(0, 10), (0, 10), (2, 4), (2, 4), (3, 1), (3, 1)]);
+        let (moving, stopping) = (vec![0.0, 0.9], vec![0.0, 0.1, 0.2, 0.3]);
+        assert_eq!(
+            channels,
+            [
+                (0, moving.clone()),
+                (0, moving),
+                (2, stopping.clone()),
+                (2, stopping),
+                (3, vec![0.0]),
+                (3, vec![0.0])
+            ]
+        );
     }
 
     #[test]

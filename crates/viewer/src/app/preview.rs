@@ -2,7 +2,11 @@
 //! [`glb::Document`] at rest (panes whole, arrays expanded, glTF meshes loaded), and animated
 //! glTF files read back into a document for playback.
 
+use std::collections::BTreeMap;
 use std::path::Path;
+
+use gltf::animation::Interpolation;
+use gltf::animation::util::ReadOutputs;
 
 use bake::glb::{self, AlphaMode, Document, Material, Mesh, Node, Primitive, Vertex};
 use bake::scene::LoadedScene;
@@ -17,7 +21,11 @@ pub fn scene_document(scene: &LoadedScene) -> Result<Document, String> {
 }
 
 /// Reads a `.glb`/`.gltf` file with its first animation (translation and rotation channels)
-/// into a document, for playing back a baked file. Node transforms are flattened to the root.
+/// into a document, for playing back a baked file. Node transforms are flattened to the root;
+/// a mesh without normals gets its triangles' own. The channels, each with key times of its
+/// own, are interpolated as glTF has it (linearly, rotations by slerp) at one set of times for
+/// all: every key time, and the samples in between where the file gives their interval (see
+/// [`bake::glb`]).
 ///
 /// # Errors
 /// A message naming the file when it cannot be read or holds no meshes.
@@ -63,24 +71,43 @@ pub fn read_animated_gltf(path: &Path) -> Result<Document, String> {
                 continue;
             };
             let positions: Vec<[f32; 3]> = positions.collect();
-            let normals: Vec<[f32; 3]> = reader
-                .read_normals()
-                .map(|n| n.collect())
-                .unwrap_or_else(|| vec![[0.0, 1.0, 0.0]; positions.len()]);
             let indices: Vec<u32> = reader
                 .read_indices()
                 .map(|i| i.into_u32().collect())
                 .unwrap_or_else(|| (0..positions.len() as u32).collect());
             let base = out.vertices.len() as u32;
-            for (i, p) in positions.iter().enumerate() {
-                out.vertices.push(Vertex {
-                    position: *p,
-                    normal: normals.get(i).copied().unwrap_or([0.0, 1.0, 0.0]),
-                    uv: [0.0, 0.0],
-                });
-            }
+            let vertex = |position, normal| Vertex {
+                position,
+                normal,
+                uv: [0.0, 0.0],
+            };
+            let indices = if let Some(normals) = reader.read_normals() {
+                let normals: Vec<[f32; 3]> = normals.collect();
+                for (i, p) in positions.iter().enumerate() {
+                    let n = normals.get(i).copied().unwrap_or([0.0, 1.0, 0.0]);
+                    out.vertices.push(vertex(*p, n));
+                }
+                indices.into_iter().map(|k| k + base).collect()
+            } else {
+                // No normals: each triangle its own ("flat"), as glTF has it (the bake writes
+                // flat-shaded meshes so).
+                for t in indices.chunks_exact(3) {
+                    let Some(c) = t
+                        .iter()
+                        .map(|&k| positions.get(k as usize).map(|&p| glam::Vec3::from(p)))
+                        .collect::<Option<Vec<_>>>()
+                    else {
+                        continue;
+                    };
+                    let n = (c[1] - c[0]).cross(c[2] - c[0]).normalize_or(glam::Vec3::Y);
+                    for p in c {
+                        out.vertices.push(vertex(p.to_array(), n.to_array()));
+                    }
+                }
+                (base..out.vertices.len() as u32).collect()
+            };
             out.primitives.push(Primitive {
-                indices: indices.into_iter().map(|k| k + base).collect(),
+                indices,
                 material: prim.material().index().unwrap_or(default_material),
             });
         }
@@ -112,7 +139,7 @@ pub fn read_animated_gltf(path: &Path) -> Result<Document, String> {
         return Err(format!("{name}: the glTF file has no mesh nodes"));
     }
     if let Some(anim) = gdoc.animations().next() {
-        let mut tracks: std::collections::BTreeMap<usize, Channels> = Default::default();
+        let mut channels: BTreeMap<usize, NodeChannels> = BTreeMap::new();
         for ch in anim.channels() {
             let Some(node) = node_of.get(ch.target().node().index()).copied().flatten() else {
                 continue;
@@ -122,46 +149,44 @@ pub fn read_animated_gltf(path: &Path) -> Result<Document, String> {
                 continue;
             };
             let times: Vec<f32> = times.collect();
-            let entry = tracks.entry(node).or_default();
+            let interpolation = ch.sampler().interpolation();
+            let entry = channels.entry(node).or_default();
             match reader.read_outputs() {
-                Some(gltf::animation::util::ReadOutputs::Translations(t)) => {
-                    entry.1 = t.collect();
-                    entry.0 = times;
+                Some(ReadOutputs::Translations(t)) => {
+                    entry.0 = Channel::new(times, t.collect(), interpolation);
                 }
-                Some(gltf::animation::util::ReadOutputs::Rotations(r)) => {
-                    entry.2 = r.into_f32().collect();
-                    entry.3 = times;
+                Some(ReadOutputs::Rotations(r)) => {
+                    entry.1 = Channel::new(times, r.into_f32().collect(), interpolation);
                 }
                 _ => {}
             }
         }
-        // The bake samples every channel at the same times; resample others onto the first.
-        let times = tracks
-            .values()
-            .map(|t| {
-                if t.0.is_empty() {
-                    t.3.clone()
-                } else {
-                    t.0.clone()
-                }
-            })
-            .max_by_key(Vec::len)
-            .unwrap_or_default();
+        let keys = channels.values().flat_map(|(t, r)| {
+            [
+                t.as_ref().map_or(&[][..], |c| &c.times[..]),
+                r.as_ref().map_or(&[][..], |c| &c.times[..]),
+            ]
+        });
+        let times = timeline(keys, sample_interval(&anim));
         if times.len() >= 2 {
             let mut animation = glb::Animation {
                 name: anim.name().unwrap_or("animation").into(),
                 times: times.clone(),
                 tracks: Vec::new(),
             };
-            for (node, (tt, tr, rt, rot)) in tracks {
+            for (node, (translation, rotation)) in channels {
                 let rest = &doc.nodes[node];
                 let translations = times
                     .iter()
-                    .map(|&t| resample(&tt, &tr, t).unwrap_or(rest.translation))
+                    .map(|&t| {
+                        translation
+                            .as_ref()
+                            .map_or(rest.translation, |c| c.at(t, lerp))
+                    })
                     .collect();
                 let rotations = times
                     .iter()
-                    .map(|&t| resample(&rot, &rt, t).unwrap_or(rest.rotation))
+                    .map(|&t| rotation.as_ref().map_or(rest.rotation, |c| c.at(t, slerp)))
                     .collect();
                 animation.tracks.push(glb::Track {
                     node,
@@ -175,16 +200,101 @@ pub fn read_animated_gltf(path: &Path) -> Result<Document, String> {
     Ok(doc)
 }
 
-/// A node's sampled channels: translation times and values, rotation values and times.
-type Channels = (Vec<f32>, Vec<[f32; 3]>, Vec<[f32; 4]>, Vec<f32>);
+/// A node's translation and rotation channels, where it has them.
+type NodeChannels = (Option<Channel<3>>, Option<Channel<4>>);
 
-/// Value of a sampled channel at `t` (step to the previous sample; the bake samples densely).
-fn resample<const N: usize>(times: &[f32], values: &[[f32; N]], t: f32) -> Option<[f32; N]> {
-    if times.is_empty() || values.len() != times.len() {
-        return None;
+/// An animation channel as read: key times and values, and whether it steps from key to key
+/// (glTF's `STEP`) instead of interpolating.
+struct Channel<const N: usize> {
+    times: Vec<f32>,
+    values: Vec<[f32; N]>,
+    step: bool,
+}
+
+impl<const N: usize> Channel<N> {
+    /// The channel of `times` and `values` (of a cubic spline, only the values at the keys:
+    /// played linearly); `None` when they do not match.
+    fn new(times: Vec<f32>, values: Vec<[f32; N]>, interpolation: Interpolation) -> Option<Self> {
+        let values: Vec<[f32; N]> = if interpolation == Interpolation::CubicSpline {
+            values.into_iter().skip(1).step_by(3).collect()
+        } else {
+            values
+        };
+        (!times.is_empty() && values.len() == times.len()).then_some(Self {
+            times,
+            values,
+            step: interpolation == Interpolation::Step,
+        })
     }
-    let k = times.partition_point(|&s| s <= t).saturating_sub(1);
-    values.get(k).copied()
+
+    /// The value at `t` (s): the first or last key outside the keys' times, `blend` of the keys
+    /// either side between them (or the one before, stepping).
+    fn at(&self, t: f32, blend: fn([f32; N], [f32; N], f32) -> [f32; N]) -> [f32; N] {
+        let k = self.times.partition_point(|&s| s <= t);
+        if k == 0 {
+            return self.values[0];
+        }
+        if k == self.times.len() || self.step {
+            return self.values[k - 1];
+        }
+        let (t0, t1) = (self.times[k - 1], self.times[k]);
+        blend(self.values[k - 1], self.values[k], (t - t0) / (t1 - t0))
+    }
+}
+
+fn lerp(a: [f32; 3], b: [f32; 3], s: f32) -> [f32; 3] {
+    glam::Vec3::from(a).lerp(b.into(), s).to_array()
+}
+
+/// glTF's interpolation of rotation keys: slerp, the short way round.
+fn slerp(a: [f32; 4], b: [f32; 4], s: f32) -> [f32; 4] {
+    let (a, b) = (glam::Quat::from_array(a), glam::Quat::from_array(b));
+    a.normalize().slerp(b.normalize(), s).to_array()
+}
+
+/// The interval of the sample times the animation was made from, s, where the file gives it
+/// (the bake writes it as the animation's `extras.sampleInterval`).
+fn sample_interval(anim: &gltf::Animation<'_>) -> Option<f32> {
+    let extras: serde_json::Value = serde_json::from_str(anim.extras().as_ref()?.get()).ok()?;
+    let dt = extras.get("sampleInterval")?.as_f64()? as f32;
+    (dt.is_finite() && dt > 0.0).then_some(dt)
+}
+
+/// Most samples the timeline gets from a sample interval; a finer one plays at the key times.
+const MAX_SAMPLES: usize = 100_000;
+
+/// The times to play the animation at: every key time of every channel (`keys`), and where the
+/// file gives the interval it was sampled at, the samples in between too (at key times where
+/// there are keys), so that the timeline steps by the file's frames. Between keys the channels
+/// are linear, so resampling them at these times plays them exactly.
+fn timeline<'a>(keys: impl Iterator<Item = &'a [f32]>, interval: Option<f32>) -> Vec<f32> {
+    let mut times: Vec<f32> = keys.flatten().copied().filter(|t| t.is_finite()).collect();
+    times.sort_by(f32::total_cmp);
+    times.dedup();
+    let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
+        return times;
+    };
+    let Some(dt) = interval.filter(|&dt| (last - first) / dt < MAX_SAMPLES as f32) else {
+        return times;
+    };
+    let n = ((last - first) / dt).round() as usize;
+    let mut grid: Vec<f32> = (0..=n)
+        .map(|k| {
+            let t = first + k as f32 * dt;
+            // The key time nearest the grid's, where one is this close.
+            let i = times.partition_point(|&s| s < t);
+            [i.checked_sub(1), Some(i)]
+                .into_iter()
+                .flatten()
+                .filter_map(|i| times.get(i).copied())
+                .find(|s| (s - t).abs() <= 0.01 * dt)
+                .unwrap_or(t)
+        })
+        .collect();
+    grid.extend(times);
+    grid.sort_by(f32::total_cmp);
+    grid.dedup();
+    grid
 }
 
 #[cfg(test)]
@@ -262,5 +372,84 @@ mod tests {
             back.animations[0].tracks[0].translations[2],
             [2.0, 0.0, 0.0]
         );
+    }
+
+    /// The bake writes keys only where the motion needs them, rotations as 16-bit integers and
+    /// flat meshes without normals: read back, every sample time is there again, with the pose
+    /// linear interpolation gives it, and the triangles have their own normals.
+    #[test]
+    fn sparse_keys_read_back_at_every_sample_time() {
+        let mut doc = scene_document(&LoadedScene::open("brick-wall").unwrap()).unwrap();
+        doc.nodes.truncate(2);
+        let times: Vec<f32> = (0..=60).map(|k| k as f32 / 60.0).collect();
+        // Node 0 rests, then slides along x at 1 m/s and turns about y at 2 rad/s from 0.5 s;
+        // node 1 falls (every sample a key).
+        let slide = |t: f32| (t - 0.5).max(0.0);
+        let pose = |t: f32| {
+            let q = glam::Quat::from_rotation_y(2.0 * slide(t));
+            ([slide(t), 0.0, 0.0], q.to_array())
+        };
+        let fall = |t: f32| [0.0, 2.0 - 4.9 * t * t, 1.0];
+        doc.animations.push(glb::Animation {
+            name: "blast".into(),
+            times: times.clone(),
+            tracks: vec![
+                glb::Track {
+                    node: 0,
+                    translations: times.iter().map(|&t| pose(t).0).collect(),
+                    rotations: times.iter().map(|&t| pose(t).1).collect(),
+                },
+                glb::Track {
+                    node: 1,
+                    translations: times.iter().map(|&t| fall(t)).collect(),
+                    rotations: vec![[0.0, 0.0, 0.0, 1.0]; times.len()],
+                },
+            ],
+        });
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.glb");
+        std::fs::write(&path, doc.to_glb().unwrap()).unwrap();
+        let (g, _, _) = gltf::import(&path).unwrap();
+        let keys: Vec<usize> = g
+            .animations()
+            .next()
+            .unwrap()
+            .samplers()
+            .map(|s| s.input().count())
+            .collect();
+        assert!(keys[0] < 10 && keys[1] < 20 && keys[2] == 61, "{keys:?}");
+        let back = read_animated_gltf(&path).unwrap();
+        let anim = &back.animations[0];
+        assert_eq!(anim.times.len(), times.len());
+        for (a, b) in anim.times.iter().zip(&times) {
+            assert!((a - b).abs() < 1e-6, "{a} {b}");
+        }
+        // The document's nodes come back in the reverse order of the scene's.
+        let track = |name: &str| {
+            let node = back.nodes.iter().position(|n| n.name == name).unwrap();
+            anim.tracks.iter().find(|t| t.node == node).unwrap()
+        };
+        let (slid, fell) = (track(&doc.nodes[0].name), track(&doc.nodes[1].name));
+        for (k, &t) in times.iter().enumerate() {
+            let p = glam::Vec3::from(slid.translations[k]);
+            assert!(p.distance(pose(t).0.into()) < 1.1e-4, "{t}: {p}");
+            let q = glam::Quat::from_array(slid.rotations[k]);
+            let angle = q.angle_between(glam::Quat::from_array(pose(t).1));
+            assert!(angle < 1.1 * glb::ROTATION_TOLERANCE, "{t}: {angle}");
+            assert_eq!(fell.translations[k], fall(t));
+        }
+        // The bricks' flat faces: every corner of a triangle has the triangle's normal.
+        let mesh = &back.meshes[back.nodes[0].mesh.unwrap()];
+        for t in mesh.primitives[0].indices.chunks_exact(3) {
+            let c: Vec<glam::Vec3> = t
+                .iter()
+                .map(|&k| glam::Vec3::from(mesh.vertices[k as usize].position))
+                .collect();
+            let n = (c[1] - c[0]).cross(c[2] - c[0]).normalize();
+            for k in t {
+                let m = glam::Vec3::from(mesh.vertices[*k as usize].normal);
+                assert!(m.dot(n) > 0.9999, "{m} {n}");
+            }
+        }
     }
 }
