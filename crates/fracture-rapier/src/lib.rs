@@ -172,4 +172,6 @@ pub use shape::{
     shard_pieces, shard_pieces_with,
 };
 pub use world::{
-    Activity, BlastLink, BodySetup, ContactWorld, DEBRIS_MASS, DEBRIS_SOFT_CCD, SWEPT_SPEED, WorldBody, debris_box};
+    Activity, BlastLink, BodySetup, ContactWorld, DEBRIS_MASS, DEBRIS_SOFT_CCD, SWEPT_SPEED,
+    WorldBody, debris_box,
+};
