@@ -26,7 +26,16 @@ fn digest(scene: &LoadedScene, threads: usize, duration: Option<f64>) -> u64 {
 
 fn same_bytes_on_1_2_and_3_threads(name: &str, duration: Option<f64>) {
     let scene = LoadedScene::open(name).unwrap();
-    let digests: Vec<u64> = (1..=3).map(|t| digest(&scene, t, duration)).collect();
+    // The three bakes side by side (each on its own pool): a test machine's cores all busy.
+    let digests: Vec<u64> = std::thread::scope(|s| {
+        let bakes: Vec<_> = (1..=3)
+            .map(|t| {
+                let scene = &scene;
+                s.spawn(move || digest(scene, t, duration))
+            })
+            .collect();
+        bakes.into_iter().map(|b| b.join().unwrap()).collect()
+    });
     println!("{name}: {digests:#018x?}");
     assert!(
         digests.iter().all(|&d| d == digests[0]),
