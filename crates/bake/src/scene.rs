@@ -369,7 +369,7 @@ pub struct SimulationSpec {
     pub ballistic_dt: f64,
     /// Time step of the contact solver once every body has finished loading, s (rapier's
     /// narrow phase runs once a step). Default 1/320 with 2 [`Self::substeps`]: no shard of
-    /// the default window dips more than 8 mm into the floor on landing (four seeds), for
+    /// the default window dips more than 9 mm into the floor on landing (four seeds), for
     /// 0.6 of the cost of 1/480 with 4; at 1/240 they dip up to 12 mm, at 1/120 up to 4 cm
     /// (the README's table of steps).
     pub contact_dt: f64,

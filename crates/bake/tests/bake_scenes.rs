@@ -255,7 +255,7 @@ fn same_scene_and_seed_give_the_same_bytes() {
     );
 }
 
-const GOLDEN_WINDOW_DIGEST: u64 = 0x31d2_f878_9908_862c;
+const GOLDEN_WINDOW_DIGEST: u64 = 0xd9dd_e1d0_0d8d_168d;
 
 fn bake_cli(dir: &Path, args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_bake"))

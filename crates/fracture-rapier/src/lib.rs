@@ -97,14 +97,14 @@
 //! - length unit [`LENGTH_UNIT`] (0.1 m: its tolerances fit shards millimetres thick);
 //! - steps: blast-fracture's scenes step at 1/320 s with [`SUBSTEPS`] (2) solver substeps
 //!   (rapier's narrow phase once a step, its solver twice on those contacts): no shard of the
-//!   default window dips more than 8 mm into the floor on landing over four seeds, against
+//!   default window dips more than 9 mm into the floor on landing over four seeds, against
 //!   3–6 mm at 1/480 s with 4 substeps (1.6× the cost), 8–12 mm at 1/240 s and up to 5 cm at
 //!   1/120 s. A thin shard landing on a corner is kicked into a spin, and its far corner
 //!   comes down faster than any contact predicted at the step's start;
 //! - inertia rescaled into rapier's working range ([`InertiaConversion::Rescaled`]): taken as
 //!   it is, rapier 0.36 gets the principal axes of shards of a few grams wrong, and at steps
 //!   of 1/120 s their first contact with the floor spun them up to 130 rad/s and into it;
-//! - contacts predicted [`PREDICTION`] (4 cm) ahead;
+//! - contacts predicted [`PREDICTION`] (2 cm) ahead;
 //! - no swept CCD: rapier 0.36's sweeps recompute each piece's mass properties and took 40 %
 //!   of the run, and the half-space ground cannot be tunnelled through; rapier's soft CCD
 //!   instead (contacts predicted as far ahead as a body moves in a step, up to [`SOFT_CCD`],

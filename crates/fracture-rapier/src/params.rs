@@ -26,8 +26,9 @@ pub const SOFT_CCD: f64 = 0.05;
 pub const LENGTH_UNIT: f64 = 0.1;
 /// How far ahead contacts are predicted, m: a shard landing at 5 m/s covers 2 cm per step of
 /// 1/240 s, and a rocking shard's far corner more, so it meets the floor's contact before it
-/// is in the floor (3 to 6 cm gave the same dips at steps of 1/240 s; 2 cm deeper ones).
-pub const PREDICTION: f64 = 0.04;
+/// is in the floor. 3 to 6 cm gave the same dips at steps of 1/240 s, but a shard of the
+/// `rapier_window` example then crept on the floor at 2.4 cm/s for ever.
+pub const PREDICTION: f64 = 0.02;
 /// Every collider's contact skin, m: contacts start this far out, which keeps thin prisms from
 /// sinking into the ground. Resting shards float this far above it.
 pub const CONTACT_SKIN: f64 = 1e-3;
