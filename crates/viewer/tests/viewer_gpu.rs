@@ -244,8 +244,15 @@ fn moving_shards(n: usize) -> Document {
 #[test]
 fn the_contact_sheet_tiles_six_frames_of_the_animation() {
     let doc = moving_shards(64);
-    let sheet =
-        render_contact_sheet(&doc, &[([0.0, 1.0, 3.0], 0.05)], 6, View::Side, [240, 160]).unwrap();
+    let times = bake::sheet::sheet_times(&doc, 6);
+    let sheet = render_contact_sheet(
+        &doc,
+        &[([0.0, 1.0, 3.0], 0.05)],
+        &times,
+        View::Side,
+        [240, 160],
+    )
+    .unwrap();
     assert_eq!(
         (sheet.width(), sheet.height()),
         (3 * 240 + 2 * 4, 2 * 160 + 4)
@@ -259,8 +266,10 @@ fn the_contact_sheet_tiles_six_frames_of_the_animation() {
         "the shards moved between the first and the last frame"
     );
     egui_kittest::image_snapshot_options(&sheet, "contact_sheet_side", &options());
-    let e = render_contact_sheet(&doc, &[], 0, View::Front, [240, 160]).unwrap_err();
+    let e = render_contact_sheet(&doc, &[], &[], View::Front, [240, 160]).unwrap_err();
     assert!(e.to_string().contains("frame count"), "{e}");
+    let e = render_contact_sheet(&doc, &[], &[f32::NAN], View::Front, [240, 160]).unwrap_err();
+    assert!(e.to_string().contains("frame time"), "{e}");
 }
 
 /// The whole app in Blast mode, drawn by egui's wgpu renderer with the paint callback.
@@ -418,36 +427,6 @@ fn the_fracture_mode_draws_the_pattern() {
     h.snapshot_options("app_fracture_mode", &options());
 }
 
-/// The bake's own output for the `window` scene, as `bake --frames 6 --view front` will draw it.
-/// Not a pixel snapshot (the physics may be retuned); the sheets are written to
-/// `target/viewer-ci/` for a look.
-#[test]
-fn the_baked_window_renders_as_a_contact_sheet() {
-    let scene = LoadedScene::open("window").unwrap();
-    let baked = bake::simulate(&scene, &bake::Overrides::default(), |_| {}).unwrap();
-    let doc = baked.to_document();
-    let charges: Vec<([f32; 3], f32)> = scene
-        .scene
-        .charges
-        .iter()
-        .map(|c| (c.position.map(|x| x as f32), 0.06))
-        .collect();
-    for (name, view) in [
-        ("baked_window_front", View::Front),
-        ("baked_window_side", View::Side),
-        ("baked_window_back", View::Back),
-    ] {
-        let sheet = render_contact_sheet(&doc, &charges, 6, view, [320, 240]).unwrap();
-        let tile = |i: u32| {
-            image::imageops::crop_imm(&sheet, (i % 3) * 324, (i / 3) * 244, 320, 240).to_image()
-        };
-        assert_ne!(tile(0), tile(3), "{name}: the glass moved");
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/viewer-ci");
-        std::fs::create_dir_all(&dir).unwrap();
-        sheet.save(dir.join(format!("{name}.png"))).unwrap();
-    }
-}
-
 /// The fraction of pixels that differ by more than 8 of 255 in some channel between two
 /// same-sized images, leaving out the top-left `mask` (the tiles' time labels, which differ
 /// by design).
@@ -467,56 +446,56 @@ fn changed_fraction(a: &image::RgbaImage, b: &image::RgbaImage, mask: [u32; 2]) 
     changed as f64 / counted as f64
 }
 
-/// The contact sheet shows what happened. The camera frames the moving shards,
-/// not the static wall and the charge, so between the first and the last tile (the pane whole,
-/// then gone from its frame and its shards lying on the floor) a part of the picture changes.
-/// Framed on the whole rest scene, 0.14 % of a side tile and 0.35 % of a front tile changed.
-/// With contacts (the default window) the side view sees the pane nearly edge-on and the
-/// shards flat on the floor, so little of it changes, the less the further the shards fly
-/// (the bounds 0.15 % and 4 %).
+/// A contact sheet shows what happens: with its default times (chosen by the motion) and a
+/// camera fitted to the moving bodies in each tile, at least 3 % of a tile's pixels change from
+/// one tile to the next, for the default window and the brick wall, from the front (the room)
+/// and the side, at the bake's tile size. (With equal steps over the animation and one camera
+/// framing every body at every time, 0.24 % of a side tile of the window changed between the
+/// first and the last tile, and the tiles after the first showed the pile only.) The sheets
+/// are written to `target/viewer-ci/` for a look.
 #[test]
-fn the_window_side_sheet_shows_the_shards_move() {
-    let scene = LoadedScene::open("window").unwrap();
-    let baked = bake::simulate(&scene, &bake::Overrides::default(), |_| {}).unwrap();
-    let doc = baked.to_document();
-    let charges = bake::sheet::charge_markers(&scene);
-    // The bake's own tile size (`bake-gpu --frames 6 --view side`).
+fn every_tile_of_a_sheet_shows_something_new() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/viewer-ci");
+    std::fs::create_dir_all(&dir).unwrap();
     let tile = [480u32, 360];
-    let t0 = std::time::Instant::now();
-    for view in [View::Side, View::Front] {
-        let sheet = render_contact_sheet(&doc, &charges, 6, view, tile).unwrap();
-        let crop = |i: u32| {
-            image::imageops::crop_imm(
-                &sheet,
-                (i % 3) * (tile[0] + 4),
-                (i / 3) * (tile[1] + 4),
-                tile[0],
-                tile[1],
-            )
-            .to_image()
-        };
-        let labels = viewer::render::label::size("t = 000.0 ms", 2);
-        let f = changed_fraction(&crop(0), &crop(5), labels);
-        // Headroom under the measured values (lavapipe and llvmpipe alike).
-        // The side view frames every moving body: since the shards load as one window they
-        // fly up to 40 m/s and land metres away, so the framing is wide and the pile small
-        // (0.24 % measured; 1.7 % before).
-        let bound = match view {
-            View::Side => 0.0015,
-            _ => 0.04,
-        };
-        eprintln!(
-            "TILE CHANGE {}: {:.1} % of a tile changes between the first and the last frame",
-            view.name(),
-            f * 100.0
-        );
-        assert!(
-            f >= bound,
-            "{}: only {:.2} % of the tile changed, expected at least {} %",
-            view.name(),
-            f * 100.0,
-            bound * 100.0
-        );
+    let t0 = Instant::now();
+    for name in ["window", "brick-wall"] {
+        let scene = LoadedScene::open(name).unwrap();
+        let baked = bake::simulate(&scene, &bake::Overrides::default(), |_| {}).unwrap();
+        let doc = baked.to_document();
+        let charges = bake::sheet::charge_markers(&scene);
+        let times = bake::sheet::sheet_times(&doc, 6);
+        for view in [View::Front, View::Side] {
+            let tiles = viewer::render::offscreen::render_tiles(&doc, &charges, &times, view, tile)
+                .unwrap();
+            let changes: Vec<f64> = tiles
+                .windows(2)
+                .map(|w| changed_fraction(&w[0], &w[1], [0, 0]))
+                .collect();
+            eprintln!(
+                "TILE CHANGE {name} {}: {} % between consecutive tiles at {:?} ms",
+                view.name(),
+                changes
+                    .iter()
+                    .map(|f| format!("{:.1}", f * 100.0))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                times.iter().map(|t| (t * 1e3).round()).collect::<Vec<_>>()
+            );
+            for (i, f) in changes.iter().enumerate() {
+                assert!(
+                    *f >= 0.03,
+                    "{name} {}: tiles {i} and {} differ in {:.2} % of their pixels, expected 3 %",
+                    view.name(),
+                    i + 1,
+                    f * 100.0
+                );
+            }
+            let sheet = render_contact_sheet(&doc, &charges, &times, view, tile).unwrap();
+            sheet
+                .save(dir.join(format!("sheet-{name}-{}.png", view.name())))
+                .unwrap();
+        }
     }
-    eprintln!("two sheets in {:.1} s", t0.elapsed().as_secs_f64());
+    eprintln!("eight sheets in {:.1} s", t0.elapsed().as_secs_f64());
 }

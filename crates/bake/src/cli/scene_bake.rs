@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use crate::error::BakeError;
 use crate::pipeline::{self, Overrides};
 use crate::scene::{BUILT_IN, Contacts, LoadedScene};
-use crate::sheet::{GPU_BAKE_COMMAND, SheetRenderer, SheetRequest, View};
+use crate::sheet::{ClipRequest, GPU_BAKE_COMMAND, SheetRenderer, SheetRequest, View};
 
 /// Options of the scene bake.
 #[derive(Debug, Clone, clap::Args)]
@@ -43,13 +43,24 @@ pub struct BakeArgs {
     /// Print the time of each phase to stderr.
     #[arg(long)]
     pub timings: bool,
-    /// Also render this many equally spaced frames (1 to 64) off-screen with the viewer's
-    /// renderer and write them as a contact sheet `<name>-<view>.png` next to the .glb (the
-    /// paper's Figs 13-15). Needs the GPU renderer: `bake-gpu` of the viewer crate, and a GPU
+    /// Also render this many frames (1 to 64) off-screen with the viewer's renderer and write
+    /// them as a contact sheet `<name>-<view>.png` next to the .glb (the paper's Figs 13-15).
+    /// Their times follow the motion: the first as the wave strikes, then the break-up, the
+    /// flight and the rest. Needs the GPU renderer: `bake-gpu` of the viewer crate, and a GPU
     /// adapter (Mesa lavapipe will do).
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub frames: Option<usize>,
-    /// Camera of the contact sheet: front, side, back or perspective.
+    /// The contact sheet's tile times instead, in seconds: `T1,T2,…` (1 to 64 times within the
+    /// animation; between samples the poses are interpolated, as a glTF player does).
+    #[arg(long, value_name = "T1,T2,…", allow_hyphen_values = true)]
+    pub times: Option<String>,
+    /// Also render the blast as an animated GIF at PATH, 640 pixels wide: slowed down while
+    /// the glass breaks (1/40 of real time), real time once things slow down, the time shown.
+    /// Needs `bake-gpu`, as `--frames` does.
+    #[arg(long, value_name = "PATH.gif")]
+    pub clip: Option<PathBuf>,
+    /// Camera of the contact sheet and the clip: front (from the room, the fragments coming
+    /// at it), side (across their path), back (from the charge) or perspective.
     #[arg(long, value_name = "VIEW", default_value = "front")]
     pub view: String,
 }
@@ -108,18 +119,35 @@ impl BakeArgs {
         let view = View::from_name(&self.view).ok_or_else(|| {
             BakeError::argument("--view", &self.view, "front, side, back or perspective")
         })?;
-        let renderer = match self.frames {
-            Some(n) if !(1..=64).contains(&n) => {
-                return Err(BakeError::argument(
-                    "--frames",
-                    n,
-                    "a frame count from 1 to 64",
-                ));
-            }
-            Some(_) => Some(renderer.ok_or_else(|| BakeError::NoRenderer {
+        if let Some(n) = self.frames
+            && !(1..=64).contains(&n)
+        {
+            return Err(BakeError::argument(
+                "--frames",
+                n,
+                "a frame count from 1 to 64",
+            ));
+        }
+        let times = self.times.as_deref().map(parse_times).transpose()?;
+        if let (Some(n), Some(t)) = (self.frames, &times)
+            && n != t.len()
+        {
+            return Err(BakeError::argument(
+                "--times",
+                self.times.as_deref().unwrap_or_default(),
+                &format!("as many times as --frames ({n}), or --times alone"),
+            ));
+        }
+        if let Some(path) = &self.clip {
+            check_clip_path(path)?;
+        }
+        let wants_sheet = self.frames.is_some() || times.is_some();
+        let renderer = if wants_sheet || self.clip.is_some() {
+            Some(renderer.ok_or_else(|| BakeError::NoRenderer {
                 command: gpu_command(args),
-            })?),
-            None => None,
+            })?)
+        } else {
+            None
         };
         let contacts = match self.contacts.as_deref() {
             None => None,
@@ -175,28 +203,64 @@ impl BakeArgs {
         bar.finish_and_clear();
         let baked = baked?;
         let mut extra = Vec::new();
-        if let (Some(frames), Some(renderer)) = (self.frames, renderer) {
+        let mut clip = None;
+        if let Some(renderer) = renderer {
             let charges = crate::sheet::charge_markers(&scene);
             let document = baked.to_document();
-            let sheet = renderer
-                .render(&SheetRequest {
-                    document: &document,
-                    charges: &charges,
-                    frames,
-                    view,
-                    tile: [480, 360],
-                })
-                .map_err(BakeError::Render)?;
-            let mut png = Vec::new();
-            sheet
-                .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-                .map_err(|e| BakeError::Encode {
-                    what: "contact sheet",
-                    message: e.to_string(),
-                })?;
-            extra.push((format!("{}-{}.png", scene.scene.name, view.name()), png));
+            let motion = crate::sheet::Motion::of(&document);
+            if wants_sheet {
+                let times = match &times {
+                    Some(t) => {
+                        if let Some(&bad) = t.iter().find(|&&x| x > motion.end + 1e-6) {
+                            return Err(BakeError::argument(
+                                "--times",
+                                bad,
+                                &format!(
+                                    "times in [0, {:.3}] s (the animation ends there)",
+                                    motion.end
+                                ),
+                            ));
+                        }
+                        t.clone()
+                    }
+                    None => crate::sheet::sheet_times(&document, self.frames.unwrap_or(6)),
+                };
+                let sheet = renderer
+                    .render(&SheetRequest {
+                        document: &document,
+                        charges: &charges,
+                        times: &times,
+                        view,
+                        tile: [480, 360],
+                    })
+                    .map_err(BakeError::Render)?;
+                let mut png = Vec::new();
+                sheet
+                    .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+                    .map_err(|e| BakeError::Encode {
+                        what: "contact sheet",
+                        message: e.to_string(),
+                    })?;
+                extra.push((format!("{}-{}.png", scene.scene.name, view.name()), png));
+            }
+            if let Some(path) = &self.clip {
+                let times = crate::sheet::clip_times(&document, CLIP_MAX_FRAMES);
+                let gif = renderer
+                    .clip(&ClipRequest {
+                        document: &document,
+                        charges: &charges,
+                        times: &times,
+                        view,
+                        size: [640, 360],
+                    })
+                    .map_err(BakeError::Render)?;
+                clip = Some((path.clone(), gif));
+            }
         }
         let report = pipeline::write(baked, &self.out, extra)?;
+        if let Some((path, gif)) = clip {
+            write_whole(&path, &gif)?;
+        }
         let b = &report.baked;
         if self.timings {
             let t = b.timings;
@@ -291,6 +355,83 @@ impl BakeArgs {
         }
         Ok(())
     }
+}
+
+/// The most frames a clip holds (40 s at 25 frames a second).
+const CLIP_MAX_FRAMES: usize = 1000;
+
+/// `--times T1,T2,…`: 1 to 64 finite times of at least 0 s, increasing or not.
+fn parse_times(list: &str) -> Result<Vec<f32>, BakeError> {
+    let bad = || {
+        BakeError::argument(
+            "--times",
+            list,
+            "1 to 64 comma-separated times in seconds, each 0 or more",
+        )
+    };
+    let times = list
+        .split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f32>()
+                .ok()
+                .filter(|x| x.is_finite() && *x >= 0.0)
+        })
+        .collect::<Option<Vec<f32>>>()
+        .ok_or_else(bad)?;
+    if !(1..=64).contains(&times.len()) {
+        return Err(bad());
+    }
+    Ok(times)
+}
+
+/// `--clip PATH`: a `.gif` file whose folder exists (checked before the bake, so a bake of
+/// minutes does not end in an error).
+fn check_clip_path(path: &std::path::Path) -> Result<(), BakeError> {
+    let gif = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gif"));
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => std::path::Path::new("."),
+    };
+    if !gif || path.is_dir() {
+        return Err(BakeError::argument(
+            "--clip",
+            path.display(),
+            "a path ending in .gif",
+        ));
+    }
+    if !dir.is_dir() {
+        return Err(BakeError::argument(
+            "--clip",
+            path.display(),
+            "a .gif path in an existing folder",
+        ));
+    }
+    Ok(())
+}
+
+/// Writes `bytes` to `path` whole or not at all: into a temporary file beside it, then renamed.
+fn write_whole(path: &std::path::Path, bytes: &[u8]) -> Result<(), BakeError> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.partial"));
+    std::fs::write(&tmp, bytes).map_err(|error| BakeError::Write {
+        path: tmp.clone(),
+        action: "cannot write",
+        error,
+    })?;
+    std::fs::rename(&tmp, path).map_err(|error| {
+        let _ = std::fs::remove_file(&tmp);
+        BakeError::Write {
+            path: path.to_path_buf(),
+            action: "cannot replace",
+            error,
+        }
+    })
 }
 
 /// `cargo run --release --bin bake-gpu -- <the same arguments>`, each argument quoted for a

@@ -33,20 +33,22 @@ impl Default for OrbitCamera {
 }
 
 impl OrbitCamera {
-    /// A camera showing the box `bounds` from `view`.
+    /// A camera showing the box `bounds` from `view`, for fragments flying along −Z (the
+    /// built-in scenes' charges stand on +Z).
     pub fn framing(bounds: (Vec3, Vec3), view: View) -> Self {
+        Self::framing_along(bounds, view, [0.0, -1.0])
+    }
+
+    /// A camera showing the box `bounds` from `view`, for fragments flying along the
+    /// horizontal unit direction `flight` = `[x, z]` ([`View::yaw_pitch`]).
+    pub fn framing_along(bounds: (Vec3, Vec3), view: View, flight: [f32; 2]) -> Self {
         let (lo, hi) = bounds;
         let center = (lo + hi) * 0.5;
         let radius = ((hi - lo).length() * 0.5).max(0.5);
         let fov_y = 40f32.to_radians();
         // Fit the box's bounding sphere into the vertical field of view.
         let distance = radius / (fov_y * 0.5).tan();
-        let (yaw, pitch) = match view {
-            View::Front => (0.0, 0.08),
-            View::Side => (std::f32::consts::FRAC_PI_2, 0.05),
-            View::Back => (std::f32::consts::PI, 0.12),
-            View::Perspective => (0.7, 0.35),
-        };
+        let (yaw, pitch) = view.yaw_pitch(flight);
         Self {
             target: center.to_array(),
             yaw,
@@ -73,7 +75,21 @@ impl OrbitCamera {
         view: View,
         aspect: f32,
     ) -> Self {
-        let mut cam = Self::framing((Vec3::splat(-0.5), Vec3::splat(0.5)), view);
+        Self::fitting_along(points, pad, trim, keep_ahead, view, [0.0, -1.0], aspect)
+    }
+
+    /// [`OrbitCamera::fitting`] for fragments flying along the horizontal unit direction
+    /// `flight` = `[x, z]`.
+    pub fn fitting_along(
+        points: &[Vec3],
+        pad: f32,
+        trim: f32,
+        keep_ahead: &[(Vec3, f32)],
+        view: View,
+        flight: [f32; 2],
+        aspect: f32,
+    ) -> Self {
+        let mut cam = Self::framing_along((Vec3::splat(-0.5), Vec3::splat(0.5)), view, flight);
         if points.is_empty() {
             return cam;
         }
@@ -196,10 +212,42 @@ mod tests {
     #[test]
     fn presets_look_from_front_and_side() {
         let b = (Vec3::new(-1.0, 0.0, -0.1), Vec3::new(1.0, 2.0, 0.1));
+        // Fragments fly along −Z: the front view stands in the room (−Z), the back one on the
+        // charge's side, the side one on +X (they cross the picture left to right).
         let front = OrbitCamera::framing(b, View::Front);
-        assert!(front.eye().z > 1.0 && front.eye().x.abs() < 1e-4);
+        assert!(
+            front.eye().z < -1.0 && front.eye().x.abs() < 1e-4,
+            "{}",
+            front.eye()
+        );
+        let back = OrbitCamera::framing(b, View::Back);
+        assert!(
+            back.eye().z > 1.0 && back.eye().x.abs() < 1e-4,
+            "{}",
+            back.eye()
+        );
+        // The side view: on +X, turned 30° towards the room.
         let side = OrbitCamera::framing(b, View::Side);
-        assert!(side.eye().x > 1.0 && side.eye().z.abs() < 1e-3);
+        let across = side.back().x.atan2(-side.back().z).to_degrees();
+        assert!(
+            side.eye().x > 1.0 && side.eye().z < 0.0 && (across - 60.0).abs() < 1.0,
+            "{}",
+            side.eye()
+        );
+        let aspect = 1.5;
+        let vp = side.view_proj(aspect);
+        let (from, to) = (
+            vp.project_point3(Vec3::new(0.0, 1.0, 0.0)),
+            vp.project_point3(Vec3::new(0.0, 1.0, -1.0)),
+        );
+        assert!(to.x > from.x, "left to right: {from} {to}");
+        // Flying along +X instead, the front view stands on +X.
+        let along = OrbitCamera::framing_along(b, View::Front, [1.0, 0.0]);
+        assert!(
+            along.eye().x > 1.0 && along.eye().z.abs() < 1e-3,
+            "{}",
+            along.eye()
+        );
     }
 
     #[test]
@@ -215,12 +263,12 @@ mod tests {
             let ndc = vp.project_point3(*p);
             assert!(ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0, "{p} at {ndc}");
         }
-        // Tight: the cloud (2.7 m deep) fills most of the width.
+        // Tight: the cloud (2.7 m deep, seen at 60° to its length) fills most of the width.
         let (a, b) = (vp.project_point3(points[0]), vp.project_point3(points[99]));
-        assert!((a.x - b.x).abs() > 1.5, "{a} {b}");
-        // A charge in front is kept ahead of the eye.
+        assert!((a.x - b.x).abs() > 1.3, "{a} {b}");
+        // A charge in front is kept ahead of the eye (the back view stands on its side).
         let charge = (Vec3::new(0.0, 1.25, 3.0), 0.07);
-        let front = OrbitCamera::fitting(&points, 0.05, 0.02, &[charge], View::Front, aspect);
+        let front = OrbitCamera::fitting(&points, 0.05, 0.02, &[charge], View::Back, aspect);
         let depth = (front.eye() - charge.0).dot(front.back());
         assert!(
             depth >= 0.07 * 10.0 / (front.fov_y * 0.5).tan() - 1e-3,

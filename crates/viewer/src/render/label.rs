@@ -2,7 +2,7 @@
 //!
 //! Glyphs are 5 × 7 pixels (the classic HD44780 character-LCD shapes), scaled by a whole
 //! factor, white on a dark backing box so they read over sky, wall and ground alike. Only what
-//! a time label needs is included: digits, `.`, `-`, `=`, `t`, `m`, `s` and space; any other
+//! a time label needs is included: digits, `.`, `-`, `=`, `/`, `t`, `m`, `s`, `x` and space; any other
 //! character draws as a hollow box, so a missing glyph shows instead of vanishing.
 
 use image::{Rgba, RgbaImage};
@@ -31,6 +31,8 @@ fn glyph(c: char) -> [u8; 7] {
         't' => [0x08, 0x08, 0x1C, 0x08, 0x08, 0x09, 0x06],
         'm' => [0x00, 0x00, 0x1A, 0x15, 0x15, 0x11, 0x11],
         's' => [0x00, 0x00, 0x0E, 0x10, 0x0E, 0x01, 0x1E],
+        'x' => [0x00, 0x00, 0x11, 0x0A, 0x04, 0x0A, 0x11],
+        '/' => [0x01, 0x01, 0x02, 0x04, 0x08, 0x10, 0x10],
         ' ' => [0x00; 7],
         _ => [0x1F, 0x11, 0x11, 0x11, 0x11, 0x11, 0x1F],
     }

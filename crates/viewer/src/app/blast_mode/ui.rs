@@ -18,7 +18,8 @@ impl BlastMode {
             match self.open_scene(&name) {
                 Ok(msg) => {
                     self.pending.push(Ok(msg));
-                    self.set_view(settings, View::Front);
+                    // Three-quarters from the room: the fragments will come at the camera.
+                    self.set_view(settings, View::Perspective);
                 }
                 Err(e) => {
                     errors.push(e);
@@ -81,7 +82,7 @@ impl BlastMode {
             match self.open_scene(&name) {
                 Ok(_) => {
                     settings.scene = name;
-                    self.set_view(settings, View::Front);
+                    self.set_view(settings, View::Perspective);
                 }
                 Err(e) => errors.push(e),
             }
