@@ -62,7 +62,7 @@ impl View {
             // The eye to the right of the path, turned 30° towards the room (square across
             // it, the wall around a window would hide the pane): the fragments cross the
             // picture left to right.
-            Self::Side => (ahead - std::f32::consts::FRAC_PI_2 + 0.52, 0.08),
+            Self::Side => (ahead - std::f32::consts::FRAC_PI_2 + 0.52, 0.25),
             Self::Back => (ahead + std::f32::consts::PI, 0.10),
             Self::Perspective => (ahead - 0.75, 0.40),
         }

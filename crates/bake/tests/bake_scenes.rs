@@ -355,10 +355,21 @@ fn bad_input_exits_2_with_one_line_and_writes_nothing() {
         (&["--threads", "-1"], "--threads"),
         (&["--frames", "0"], "--frames"),
         (&["--frames", "6", "--view", "top"], "--view"),
+        (&["--times", "abc"], "--times"),
+        (&["--times", "0.1,,0.2"], "--times"),
+        (&["--times", "-0.5"], "--times"),
+        (&["--times", "inf"], "--times"),
+        (&["--frames", "3", "--times", "0.1,0.2"], "--times"),
+        (&["--clip", "clip.png"], "--clip"),
+        (&["--clip", "no-such-folder/clip.gif"], "--clip"),
         // The plain `bake` has no renderer: it names the command that has one, same arguments.
         (
             &["--frames", "6", "--view", "side"],
             "run: cargo run --release --bin bake-gpu -- --frames 6 --view side",
+        ),
+        (
+            &["--clip", "clip.gif"],
+            "run: cargo run --release --bin bake-gpu -- --clip clip.gif",
         ),
     ];
     for (args, needle) in cases {

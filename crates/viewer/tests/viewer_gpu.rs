@@ -265,7 +265,13 @@ fn the_contact_sheet_tiles_six_frames_of_the_animation() {
         tile(5),
         "the shards moved between the first and the last frame"
     );
-    egui_kittest::image_snapshot_options(&sheet, "contact_sheet_side", &options());
+    // Framed close, the shards' outlines cover more of the sheet, and GL and Vulkan rasterise
+    // lines a pixel apart here and there: 559 of its 236,000 pixels differed between them.
+    egui_kittest::image_snapshot_options(
+        &sheet,
+        "contact_sheet_side",
+        &options().max_failed_pixels(1200),
+    );
     let e = render_contact_sheet(&doc, &[], &[], View::Front, [240, 160]).unwrap_err();
     assert!(e.to_string().contains("frame count"), "{e}");
     let e = render_contact_sheet(&doc, &[], &[f32::NAN], View::Front, [240, 160]).unwrap_err();
@@ -446,6 +452,26 @@ fn changed_fraction(a: &image::RgbaImage, b: &image::RgbaImage, mask: [u32; 2]) 
     changed as f64 / counted as f64
 }
 
+/// A baked document and its charge markers.
+type Bake = (Document, Vec<([f32; 3], f32)>);
+
+/// The built-in scene `name` baked with its own settings, and its charge markers: baked once
+/// for all the tests that draw it.
+fn baked(name: &str) -> &'static Bake {
+    use std::collections::BTreeMap;
+    use std::sync::{Mutex, OnceLock};
+    static BAKED: OnceLock<Mutex<BTreeMap<String, &'static Bake>>> = OnceLock::new();
+    let mut all = BAKED.get_or_init(Default::default).lock().unwrap();
+    all.entry(name.to_string()).or_insert_with(|| {
+        let scene = LoadedScene::open(name).unwrap();
+        let baked = bake::simulate(&scene, &bake::Overrides::default(), |_| {}).unwrap();
+        Box::leak(Box::new((
+            baked.to_document(),
+            bake::sheet::charge_markers(&scene),
+        )))
+    })
+}
+
 /// A contact sheet shows what happens: with its default times (chosen by the motion) and a
 /// camera fitted to the moving bodies in each tile, at least 3 % of a tile's pixels change from
 /// one tile to the next, for the default window and the brick wall, from the front (the room)
@@ -460,14 +486,11 @@ fn every_tile_of_a_sheet_shows_something_new() {
     let tile = [480u32, 360];
     let t0 = Instant::now();
     for name in ["window", "brick-wall"] {
-        let scene = LoadedScene::open(name).unwrap();
-        let baked = bake::simulate(&scene, &bake::Overrides::default(), |_| {}).unwrap();
-        let doc = baked.to_document();
-        let charges = bake::sheet::charge_markers(&scene);
-        let times = bake::sheet::sheet_times(&doc, 6);
+        let (doc, charges) = baked(name);
+        let times = bake::sheet::sheet_times(doc, 6);
         for view in [View::Front, View::Side] {
-            let tiles = viewer::render::offscreen::render_tiles(&doc, &charges, &times, view, tile)
-                .unwrap();
+            let tiles =
+                viewer::render::offscreen::render_tiles(doc, charges, &times, view, tile).unwrap();
             let changes: Vec<f64> = tiles
                 .windows(2)
                 .map(|w| changed_fraction(&w[0], &w[1], [0, 0]))
@@ -491,11 +514,60 @@ fn every_tile_of_a_sheet_shows_something_new() {
                     f * 100.0
                 );
             }
-            let sheet = render_contact_sheet(&doc, &charges, &times, view, tile).unwrap();
+            let sheet = render_contact_sheet(doc, charges, &times, view, tile).unwrap();
             sheet
                 .save(dir.join(format!("sheet-{name}-{}.png", view.name())))
                 .unwrap();
         }
     }
     eprintln!("eight sheets in {:.1} s", t0.elapsed().as_secs_f64());
+}
+
+/// `bake-gpu --clip`: the default window as a GIF 640 pixels wide, 25 frames a second, slowed
+/// to 1/40 of real time at the strike and in real time a second later (each frame's time step
+/// read back from the file's own delays and the times it was drawn at), under 8 MB, and the
+/// same bytes when drawn twice.
+#[test]
+fn the_clip_slows_the_blast_down_and_is_the_same_twice() {
+    let (doc, charges) = baked("window");
+    let times = bake::sheet::clip_times(doc, 1000);
+    let t0 = Instant::now();
+    let gif = viewer::render::offscreen::render_clip(doc, charges, &times, View::Front, [640, 360])
+        .unwrap();
+    let took = t0.elapsed().as_secs_f64();
+    let again =
+        viewer::render::offscreen::render_clip(doc, charges, &times, View::Front, [640, 360])
+            .unwrap();
+    eprintln!(
+        "CLIP window: {} frames, {:.2} MB, drawn in {took:.1} s",
+        times.len(),
+        gif.len() as f64 / 1e6
+    );
+    assert!(gif == again, "the same bytes twice");
+    assert!(gif.len() <= 8_000_000, "{} bytes", gif.len());
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options.read_info(gif.as_slice()).unwrap();
+    assert_eq!((decoder.width(), decoder.height()), (640, 360));
+    let mut frames = 0;
+    while let Some(frame) = decoder.read_next_frame().unwrap() {
+        assert_eq!(frame.delay, 4, "25 frames a second");
+        frames += 1;
+    }
+    assert_eq!(frames, times.len());
+    let motion = bake::sheet::Motion::of(doc);
+    let steps: Vec<f32> = times.windows(2).map(|w| w[1] - w[0]).collect();
+    let first = steps.iter().position(|&s| s > 0.0).unwrap();
+    assert_eq!(
+        times[first], motion.still,
+        "slow motion starts at the strike"
+    );
+    assert!(
+        (steps[first] * 25.0 - 1.0 / 40.0).abs() < 1e-4,
+        "{}",
+        steps[first]
+    );
+    let late = times.iter().position(|&t| t > motion.still + 1.0).unwrap();
+    assert!((steps[late] * 25.0 - 1.0).abs() < 1e-3, "{}", steps[late]);
+    assert_eq!(*times.last().unwrap(), motion.end);
 }
