@@ -1,7 +1,10 @@
-//! Contact sheets (`bake --frames`): the camera presets and the renderer hook.
+//! Contact sheets and clips (`bake --frames`, `--times`, `--clip`): the camera presets, the
+//! times chosen by the motion, the clip's time warp and the renderer hook.
 //!
-//! A contact sheet is a few equally spaced frames of a baked animation drawn side by side, as
-//! in the paper's Figs 13–15. Drawing them needs a GPU renderer, which this crate leaves out so
+//! A contact sheet is a few frames of a baked animation drawn side by side, as in the paper's
+//! Figs 13–15: [`sheet_times`] picks them where things happen (the strike, the break-up, the
+//! flight, the rest). A clip is an animated GIF of the blast, slowed down where it is fast
+//! ([`clip_times`]). Drawing them needs a GPU renderer, which this crate leaves out so
 //! that the `bake` binary builds without a graphics stack. The viewer crate implements
 //! [`SheetRenderer`] with its wgpu renderer and ships it as the `bake-gpu` binary
 //! ([`GPU_BAKE_COMMAND`]); the plain `bake` refuses `--frames` with exit status 2 and prints that
