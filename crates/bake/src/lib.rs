@@ -50,7 +50,7 @@ pub mod sheet;
 
 pub use error::{BakeError, SceneError};
 pub use pipeline::{
-    BakeReport, Baked, BakedBody, ContactSummary, Overrides, Phase, Progress, Timings, bake,
-    simulate, simulate_with, write,
+    BakeReport, Baked, BakedBody, ContactSummary, Overrides, Phase, Progress, Simulation, Timings,
+    bake, simulate, simulate_with, write,
 };
 pub use shards::PaneReport;

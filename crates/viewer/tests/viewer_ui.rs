@@ -465,3 +465,30 @@ fn the_blast_load_shows_the_stress_field() {
     h.step();
     assert_eq!(h.state().settings.pattern.load.flaw_seed, seed + 1);
 }
+
+/// A running simulation shows a progress bar with its phase and a Cancel button; Cancel stops
+/// it, the still scene stays and Simulate comes back.
+#[test]
+fn a_running_simulation_can_be_cancelled() {
+    let mut s = small_pattern();
+    s.mode = Mode::Blast;
+    s.blast.scene = "facade".into();
+    let mut h = harness(s);
+    h.step();
+    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+    h.get_by_label("Simulate").click();
+    h.step();
+    h.step();
+    assert!(h.state().blast.busy(), "simulating");
+    h.get_by_label("Cancel").click();
+    wait_for(&mut h, "the cancel", |a| !a.blast.busy());
+    h.step();
+    assert!(!h.state().blast.animated, "the still scene stays");
+    assert!(
+        h.state().status.contains("cancelled"),
+        "{}",
+        h.state().status
+    );
+    h.step();
+    let _ = h.get_by_label("Simulate");
+}

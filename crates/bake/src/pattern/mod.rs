@@ -36,7 +36,9 @@
 //! no fragments and no cracks.
 
 use std::fmt::Write as _;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use web_time::Instant;
 
 use fracture::shatter::ShatterError;
 use fracture::stress::{StressField, StressGrid};

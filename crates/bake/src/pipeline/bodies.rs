@@ -2,7 +2,7 @@
 //! into shards (see [`crate::shards`]), every other object whole, each with its render mesh and
 //! its collider for the contact simulation.
 
-use std::time::Instant;
+use web_time::Instant;
 
 use blast_core::curves::Charge;
 use blast_core::loading::BodyShape;

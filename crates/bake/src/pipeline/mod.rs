@@ -27,7 +27,7 @@
 //!    once everything is at rest.
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use web_time::Instant;
 
 use blast_core::body::Pose;
 use blast_core::sim::World;
@@ -50,7 +50,7 @@ mod simulate;
 pub use document::{flat_render_mesh, rest_document};
 pub use expand::{MAX_CHARGES, charge};
 pub use materials::material;
-pub use simulate::{LOADING_CONTACT_DT, Phase, Progress, simulate, simulate_with};
+pub use simulate::{LOADING_CONTACT_DT, Phase, Progress, Simulation, simulate, simulate_with};
 
 /// Settings of [`simulate()`] that override the scene's own.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -1,7 +1,7 @@
 //! The simulation: the scene's bodies in a blast [`World`], stepped and sampled at the frame
 //! rate, ballistic (the paper's flight) or with rapier3d's contacts.
 
-use std::time::Instant;
+use web_time::Instant;
 
 use blast_core::sim::{SimParams, World};
 use glam::DVec3;
@@ -76,6 +76,7 @@ pub fn simulate(
 
 /// [`simulate`], with what the bake is doing after each sample (its [`Phase`] and how many
 /// bodies are awake), for a progress bar that tells a user what a long bake is busy with.
+/// A [`Simulation`] run to its end.
 ///
 /// # Errors
 /// As [`simulate`].
@@ -86,10 +87,6 @@ pub fn simulate_with(
 ) -> Result<Baked, BakeError> {
     // A scene built or changed in code gets the same checks as one read from a file.
     scene.check()?;
-    let t0 = Instant::now();
-    let sim_spec = &scene.scene.simulation;
-    let (fps, duration, seed) = settings(scene, overrides)?;
-    let threads = threads(overrides)?;
     progress(Progress {
         fraction: 0.0,
         time: 0.0,
@@ -97,61 +94,231 @@ pub fn simulate_with(
         awake: 0,
         frozen: 0,
     });
-    let charges = charges_of(scene)?;
-    let world = World::with_charges(&charges, sim_params(sim_spec))
-        .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
-    let Bodies {
-        mut world,
-        mut bodies,
-        meshes,
-        setups,
-        panes,
-        fracture_s,
-    } = add_bodies(scene, &charges, world, seed, threads)?;
-    let mut timings = Timings {
-        fracture: fracture_s,
-        ..Timings::default()
-    };
-    // Reading the scene, building meshes and bodies; the fracture step is timed on its own.
-    timings.setup = t0.elapsed().as_secs_f64() - timings.fracture;
+    let mut sim = Simulation::new(scene, overrides)?;
+    while let Some(p) = sim.step()? {
+        progress(p);
+    }
+    Ok(sim.finish())
+}
 
-    let ts = Instant::now();
-    let times = sample_times(duration, fps);
-    let (times, contacts) = if sim_spec.contacts == Contacts::None {
-        run_ballistic(scene, &mut world, &mut bodies, &times, &mut progress)?;
-        (times, None)
-    } else {
-        let mut contact = ContactWorld::new(
-            &scene.source,
-            &world,
+/// A bake's simulation that runs a sample at a time: [`Simulation::new`] grows the crack
+/// patterns and builds the bodies, each [`Simulation::step`] simulates up to the next
+/// animation sample and records it, and [`Simulation::finish`] hands over the [`Baked`]
+/// animation. For a caller that cannot block for a whole bake (a web page runs it a few
+/// samples a frame) or wants to stop one: the steps are those of [`simulate_with`], so the
+/// bytes are the same however the steps are spread out (tested).
+pub struct Simulation {
+    scene: LoadedScene,
+    world: World,
+    bodies: Vec<BakedBody>,
+    meshes: Vec<crate::glb::Mesh>,
+    panes: Vec<crate::shards::PaneReport>,
+    timings: Timings,
+    /// The sample times at most.
+    times: Vec<f64>,
+    /// The next sample.
+    next: usize,
+    run: Run,
+    done: bool,
+}
+
+impl std::fmt::Debug for Simulation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Simulation")
+            .field("scene", &self.scene.source)
+            .field("bodies", &self.bodies.len())
+            .field("next", &self.next)
+            .field("samples", &self.times.len())
+            .field("done", &self.done)
+            .finish_non_exhaustive()
+    }
+}
+
+/// How the bodies move between samples.
+enum Run {
+    /// The paper's ballistic flight (`contacts = "none"`).
+    Ballistic {
+        /// The bodies whose end of loading is recorded.
+        loaded_seen: Vec<bool>,
+    },
+    /// rapier's contacts.
+    Contacts(Box<ContactRun>),
+}
+
+/// The state of the contact simulation between samples.
+struct ContactRun {
+    contact: ContactWorld,
+    time: f64,
+    sampled: Vec<f64>,
+    loaded_seen: Vec<bool>,
+    /// The first sample and time of the current stretch with every body slow.
+    slow_since: Option<(usize, f64)>,
+    energy: Vec<f64>,
+    loaded_at_sample: Option<usize>,
+    rest_time: Option<f64>,
+    ground: f64,
+    /// Whether the blast loading still runs in blast-core's own integrator.
+    in_world: bool,
+    sample_dt: f64,
+}
+
+impl Simulation {
+    /// Grows the scene's crack patterns and builds its bodies: everything before the first
+    /// sample.
+    ///
+    /// # Errors
+    /// As [`simulate`].
+    pub fn new(scene: &LoadedScene, overrides: &Overrides) -> Result<Self, BakeError> {
+        scene.check()?;
+        let t0 = Instant::now();
+        let sim_spec = &scene.scene.simulation;
+        let (fps, duration, seed) = settings(scene, overrides)?;
+        let threads = threads(overrides)?;
+        let charges = charges_of(scene)?;
+        let world = World::with_charges(&charges, sim_params(sim_spec))
+            .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
+        let Bodies {
+            world,
+            bodies,
+            meshes,
             setups,
-            scene.scene.ground.as_ref(),
-            sim_spec.contacts,
-            sim_spec.substeps,
-            threads,
-        )?;
-        let (times, summary) = run_contacts(
-            scene,
-            &mut world,
-            &mut contact,
-            &mut bodies,
-            &times,
-            &mut progress,
-        )?;
-        (times, Some(summary))
-    };
-    timings.simulate = ts.elapsed().as_secs_f64();
-    Ok(Baked {
-        scene: scene.clone(),
-        times,
-        bodies,
-        meshes,
-        materials: materials(),
-        panes,
-        world,
-        timings,
-        contacts,
-    })
+            panes,
+            fracture_s,
+        } = add_bodies(scene, &charges, world, seed, threads)?;
+        let mut timings = Timings {
+            fracture: fracture_s,
+            ..Timings::default()
+        };
+        let times = sample_times(duration, fps);
+        let run = if sim_spec.contacts == Contacts::None {
+            Run::Ballistic {
+                loaded_seen: vec![false; bodies.len()],
+            }
+        } else {
+            let mut contact = ContactWorld::new(
+                &scene.source,
+                &world,
+                setups,
+                scene.scene.ground.as_ref(),
+                sim_spec.contacts,
+                sim_spec.substeps,
+                threads,
+            )?;
+            // Nothing in contact at the start (a pane in its frame, not a stacked wall): the
+            // blast loading runs in blast-core's own integrator, exactly as without contacts,
+            // and rapier takes the bodies over when it ends.
+            let in_world = !contact.touching_at_start();
+            Run::Contacts(Box::new(ContactRun {
+                contact,
+                time: 0.0,
+                sampled: Vec::new(),
+                loaded_seen: vec![false; bodies.len()],
+                slow_since: None,
+                energy: Vec::new(),
+                loaded_at_sample: None,
+                rest_time: None,
+                ground: scene.scene.ground.map_or(0.0, |g| g.height),
+                in_world,
+                sample_dt: times.get(1).copied().unwrap_or(1.0),
+            }))
+        };
+        // Reading the scene, building meshes and bodies; the fracture step is timed on its own.
+        timings.setup = t0.elapsed().as_secs_f64() - timings.fracture;
+        Ok(Self {
+            scene: scene.clone(),
+            world,
+            bodies,
+            meshes,
+            panes,
+            timings,
+            times,
+            next: 0,
+            run,
+            done: false,
+        })
+    }
+
+    /// Simulates up to the next sample and records every body's pose there; returns where the
+    /// bake stands then, or `None` once it has ended (the last sample, or every body at rest).
+    ///
+    /// # Errors
+    /// As [`simulate`]; the simulation cannot go on after an error.
+    pub fn step(&mut self) -> Result<Option<Progress>, BakeError> {
+        if self.done || self.next >= self.times.len() {
+            self.done = true;
+            return Ok(None);
+        }
+        let ts = Instant::now();
+        let k = self.next;
+        self.next += 1;
+        let result = match &mut self.run {
+            Run::Ballistic { loaded_seen } => ballistic_sample(
+                &self.scene,
+                &mut self.world,
+                &mut self.bodies,
+                &self.times,
+                k,
+                loaded_seen,
+            ),
+            Run::Contacts(run) => contact_sample(
+                &self.scene,
+                &mut self.world,
+                run,
+                &mut self.bodies,
+                &self.times,
+                k,
+            ),
+        };
+        self.timings.simulate += ts.elapsed().as_secs_f64();
+        match result {
+            Ok((progress, ended)) => {
+                if ended || self.next >= self.times.len() {
+                    self.done = true;
+                }
+                Ok(Some(progress))
+            }
+            Err(e) => {
+                self.done = true;
+                Err(e)
+            }
+        }
+    }
+
+    /// Whether the simulation has ended ([`Simulation::step`] returns `None` from now on).
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+
+    /// The baked animation: the samples recorded so far (all of them once
+    /// [`Simulation::step`] has returned `None`).
+    pub fn finish(self) -> Baked {
+        let (times, contacts) = match self.run {
+            Run::Ballistic { .. } => (self.times[..self.next.min(self.times.len())].to_vec(), None),
+            Run::Contacts(run) => {
+                let run = *run;
+                (
+                    run.sampled,
+                    Some(ContactSummary {
+                        rest_time: run.rest_time,
+                        energy: run.energy,
+                        loaded_at_sample: run.loaded_at_sample,
+                        frozen: run.contact.frozen_count(),
+                    }),
+                )
+            }
+        };
+        Baked {
+            scene: self.scene,
+            times,
+            bodies: self.bodies,
+            meshes: self.meshes,
+            materials: materials(),
+            panes: self.panes,
+            world: self.world,
+            timings: self.timings,
+            contacts,
+        }
+    }
 }
 
 /// The frame rate (samples/s), the longest animation (s) and the pattern seed: the overrides,
@@ -201,51 +368,54 @@ fn sample_times(duration: f64, fps: f64) -> Vec<f64> {
     (0..=frames).map(|k| k as f64 / fps).collect()
 }
 
-/// The paper's ballistic flight: `world` steps at the loading time step until every body has
-/// finished loading, then at the ballistic one; every body's pose is sampled at `times`.
-fn run_ballistic(
+/// The paper's ballistic flight up to sample `k` of `times`: `world` steps at the loading
+/// time step until every body has finished loading, then at the ballistic one; every body's
+/// pose is recorded. Returns the progress and whether the bake has ended (never, before the
+/// last sample).
+fn ballistic_sample(
     scene: &LoadedScene,
     world: &mut World,
     bodies: &mut [BakedBody],
     times: &[f64],
-    progress: &mut impl FnMut(Progress),
-) -> Result<(), BakeError> {
+    k: usize,
+    loaded_seen: &mut [bool],
+) -> Result<(Progress, bool), BakeError> {
     let sim_spec = &scene.scene.simulation;
-    let mut loaded_seen = vec![false; bodies.len()];
-    for (k, &t) in times.iter().enumerate() {
-        while world.time() < t - 1e-12 {
-            let dt = if world.all_loaded() {
-                sim_spec.ballistic_dt
-            } else {
-                sim_spec.dt
-            };
-            let dt = dt.min(t - world.time()).max(1e-9);
-            world
-                .step(dt)
-                .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
-            note_finished(world, bodies, &mut loaded_seen, |_, id| {
-                world.body(id).map_or(0.0, |r| r.linear_velocity().length())
-            });
-        }
-        for b in bodies.iter_mut() {
-            let pose = b
-                .world_index
-                .and_then(|id| world.body(id).ok())
-                .map(|r| r.pose())
-                .unwrap_or_default();
-            b.poses.push(pose);
-        }
-        let awake = bodies
-            .iter()
-            .filter_map(|b| b.world_index)
-            .filter(|&id| {
-                !matches!(
-                    world.loading_status(id),
-                    Ok(blast_core::loading::LoadingStatus::Waiting) | Err(_)
-                )
-            })
-            .count();
-        progress(Progress {
+    let t = times[k];
+    while world.time() < t - 1e-12 {
+        let dt = if world.all_loaded() {
+            sim_spec.ballistic_dt
+        } else {
+            sim_spec.dt
+        };
+        let dt = dt.min(t - world.time()).max(1e-9);
+        world
+            .step(dt)
+            .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
+        note_finished(world, bodies, loaded_seen, |_, id| {
+            world.body(id).map_or(0.0, |r| r.linear_velocity().length())
+        });
+    }
+    for b in bodies.iter_mut() {
+        let pose = b
+            .world_index
+            .and_then(|id| world.body(id).ok())
+            .map(|r| r.pose())
+            .unwrap_or_default();
+        b.poses.push(pose);
+    }
+    let awake = bodies
+        .iter()
+        .filter_map(|b| b.world_index)
+        .filter(|&id| {
+            !matches!(
+                world.loading_status(id),
+                Ok(blast_core::loading::LoadingStatus::Waiting) | Err(_)
+            )
+        })
+        .count();
+    Ok((
+        Progress {
             fraction: (k + 1) as f64 / times.len() as f64,
             time: t,
             phase: if world.all_loaded() {
@@ -255,9 +425,9 @@ fn run_ballistic(
             },
             awake,
             frozen: 0,
-        });
-    }
-    Ok(())
+        },
+        false,
+    ))
 }
 
 /// Records when each body that has just finished loading did, and its speed then
@@ -293,119 +463,99 @@ fn world_energy(world: &World, bodies: &[BakedBody], ground: f64) -> f64 {
         .sum()
 }
 
-/// The contact simulation: blast loading into rapier at `dt`, then rapier alone at
-/// `contact_dt`, sampled at `times` until every moving body has been at rest for
-/// [`REST_HOLD`] (the animation ends at the first sample of that stretch) or the last time.
-fn run_contacts(
+/// The contact simulation up to sample `k` of `times`: blast loading into rapier at `dt`,
+/// then rapier alone at `contact_dt`; every body's pose is recorded. The bake ends once every
+/// moving body has been at rest for [`REST_HOLD`]: the animation then ends at the first
+/// sample of that stretch (the samples after it are dropped).
+fn contact_sample(
     scene: &LoadedScene,
     world: &mut World,
-    contact: &mut ContactWorld,
+    run: &mut ContactRun,
     bodies: &mut [BakedBody],
     times: &[f64],
-    progress: &mut impl FnMut(Progress),
-) -> Result<(Vec<f64>, ContactSummary), BakeError> {
+    k: usize,
+) -> Result<(Progress, bool), BakeError> {
     let sim_spec = &scene.scene.simulation;
-    let mut time = 0.0;
-    let mut sampled = Vec::new();
-    let mut loaded_seen = vec![false; bodies.len()];
-    let mut slow_since: Option<(usize, f64)> = None;
-    let mut energy = Vec::new();
-    let mut loaded_at_sample = None;
-    let mut rest_time = None;
-    let ground = scene.scene.ground.map_or(0.0, |g| g.height);
-    // Nothing in contact at the start (a pane in its frame, not a stacked wall): the blast
-    // loading runs in blast-core's own integrator, exactly as without contacts, and rapier
-    // takes the bodies over when it ends.
-    let mut in_world = !contact.touching_at_start();
-    let sample_dt = times.get(1).copied().unwrap_or(1.0);
-    for (k, &t) in times.iter().enumerate() {
-        while time < t - 1e-12 {
-            if in_world {
-                let dt = sim_spec.dt.min(t - time).max(1e-9);
-                world
-                    .step(dt)
-                    .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
-                time += dt;
-                note_finished(world, bodies, &mut loaded_seen, |_, id| {
-                    world.body(id).map_or(0.0, |r| r.linear_velocity().length())
-                });
-                if world.all_loaded() {
-                    contact.take_over(&scene.source, world)?;
-                    in_world = false;
-                }
-                continue;
+    let contact = &mut run.contact;
+    let t = times[k];
+    while run.time < t - 1e-12 {
+        if run.in_world {
+            let dt = sim_spec.dt.min(t - run.time).max(1e-9);
+            world
+                .step(dt)
+                .map_err(|e| BakeError::blast(&scene.source, "simulation", e))?;
+            run.time += dt;
+            note_finished(world, bodies, &mut run.loaded_seen, |_, id| {
+                world.body(id).map_or(0.0, |r| r.linear_velocity().length())
+            });
+            if world.all_loaded() {
+                contact.take_over(&scene.source, world)?;
+                run.in_world = false;
             }
-            let loading = !world.all_loaded();
-            let dt = if loading {
-                sim_spec.contact_dt.min(LOADING_CONTACT_DT).max(sim_spec.dt)
-            } else {
-                sim_spec.contact_dt
-            };
-            let dt = dt.min(t - time).max(1e-9);
-            time += contact.step(&scene.source, world, dt, loading.then_some(sim_spec.dt))?;
-            if loading {
-                note_finished(world, bodies, &mut loaded_seen, |i, _| {
-                    contact.velocity(i).length()
-                });
-            }
+            continue;
         }
-        for (i, b) in bodies.iter_mut().enumerate() {
-            let pose = match b.world_index {
-                Some(id) if in_world => world.body(id).map(|r| r.pose()).unwrap_or_default(),
-                _ => contact.pose(i),
-            };
-            b.poses.push(pose);
-        }
-        sampled.push(t);
-        energy.push(if in_world {
-            world_energy(world, bodies, ground)
+        let loading = !world.all_loaded();
+        let dt = if loading {
+            sim_spec.contact_dt.min(LOADING_CONTACT_DT).max(sim_spec.dt)
         } else {
-            contact.after_sample(sample_dt);
-            contact.energy(ground)
-        });
-        if loaded_at_sample.is_none() && world.all_loaded() {
-            loaded_at_sample = Some(k);
-        }
-        let activity = contact.activity();
-        let mut report = Progress {
-            fraction: (k + 1) as f64 / times.len() as f64,
-            time: t,
-            phase: if !world.all_loaded() {
-                Phase::Loading
-            } else if 2 * activity.flying > activity.awake {
-                Phase::Flight
-            } else {
-                Phase::Settling
-            },
-            awake: activity.awake,
-            frozen: activity.frozen,
+            sim_spec.contact_dt
         };
-        progress(report);
-        if world.all_loaded() && contact.all_slow() {
-            let (first, since) = *slow_since.get_or_insert((k, t));
-            if t - since >= REST_HOLD - 1e-9 {
-                // End at the first sample of the rest.
-                sampled.truncate(first + 1);
-                energy.truncate(first + 1);
-                for b in bodies.iter_mut() {
-                    b.poses.truncate(first + 1);
-                }
-                report.fraction = 1.0;
-                progress(report);
-                rest_time = Some(since);
-                break;
-            }
-        } else {
-            slow_since = None;
+        let dt = dt.min(t - run.time).max(1e-9);
+        run.time += contact.step(&scene.source, world, dt, loading.then_some(sim_spec.dt))?;
+        if loading {
+            note_finished(world, bodies, &mut run.loaded_seen, |i, _| {
+                contact.velocity(i).length()
+            });
         }
     }
-    let summary = ContactSummary {
-        rest_time,
-        energy,
-        loaded_at_sample,
-        frozen: contact.frozen_count(),
+    for (i, b) in bodies.iter_mut().enumerate() {
+        let pose = match b.world_index {
+            Some(id) if run.in_world => world.body(id).map(|r| r.pose()).unwrap_or_default(),
+            _ => contact.pose(i),
+        };
+        b.poses.push(pose);
+    }
+    run.sampled.push(t);
+    run.energy.push(if run.in_world {
+        world_energy(world, bodies, run.ground)
+    } else {
+        contact.after_sample(run.sample_dt);
+        contact.energy(run.ground)
+    });
+    if run.loaded_at_sample.is_none() && world.all_loaded() {
+        run.loaded_at_sample = Some(k);
+    }
+    let activity = contact.activity();
+    let mut report = Progress {
+        fraction: (k + 1) as f64 / times.len() as f64,
+        time: t,
+        phase: if !world.all_loaded() {
+            Phase::Loading
+        } else if 2 * activity.flying > activity.awake {
+            Phase::Flight
+        } else {
+            Phase::Settling
+        },
+        awake: activity.awake,
+        frozen: activity.frozen,
     };
-    Ok((sampled, summary))
+    if world.all_loaded() && contact.all_slow() {
+        let (first, since) = *run.slow_since.get_or_insert((k, t));
+        if t - since >= REST_HOLD - 1e-9 {
+            // End at the first sample of the rest.
+            run.sampled.truncate(first + 1);
+            run.energy.truncate(first + 1);
+            for b in bodies.iter_mut() {
+                b.poses.truncate(first + 1);
+            }
+            report.fraction = 1.0;
+            run.rest_time = Some(since);
+            return Ok((report, true));
+        }
+    } else {
+        run.slow_since = None;
+    }
+    Ok((report, false))
 }
 
 #[cfg(test)]
@@ -467,7 +617,13 @@ mod tests {
         }];
         let times = sample_times(0.5, 30.0);
         let mut calls = Vec::new();
-        run_ballistic(&s, &mut world, &mut bodies, &times, &mut |f| calls.push(f)).unwrap();
+        let mut seen = vec![false; bodies.len()];
+        for k in 0..times.len() {
+            let (p, ended) =
+                ballistic_sample(&s, &mut world, &mut bodies, &times, k, &mut seen).unwrap();
+            assert!(!ended, "the flight ends with its last sample only");
+            calls.push(p);
+        }
         assert_eq!(bodies[0].poses.len(), times.len());
         for (pose, &t) in bodies[0].poses.iter().zip(&times) {
             let want = 2.0 - 0.5 * G * t * t;

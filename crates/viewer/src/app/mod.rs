@@ -85,8 +85,39 @@ pub struct ViewerApp {
     pub gpu: bool,
     /// Where exports go (default `out` under the working directory).
     pub export_dir: std::path::PathBuf,
+    /// Print the screen rectangles of the widgets a browser test drives, and each simulated
+    /// animation's digest ([`log_line`]).
+    pub log_widgets: bool,
     ctx: Option<egui::Context>,
     exports: Vec<std::sync::mpsc::Receiver<Result<String, String>>>,
+    /// Dropped files read in the browser (name, bytes), opened on the next frame.
+    arrived: std::sync::Arc<std::sync::Mutex<Vec<DroppedBytes>>>,
+}
+
+/// A dropped file's name and its bytes, or why the browser could not read them.
+type DroppedBytes = (String, Result<Vec<u8>, String>);
+
+/// Prints a line for a test harness: to stderr on the desktop, to the console in the browser.
+pub fn log_line(text: &str) {
+    #[cfg(target_arch = "wasm32")]
+    crate::web::log(text);
+    #[cfg(not(target_arch = "wasm32"))]
+    eprintln!("{text}");
+}
+
+/// Logs `response`'s rectangle in physical pixels as `viewer: widget NAME at x= y= w= h= px`
+/// when `on` (the browser test finds the widgets it drives by these lines).
+pub fn log_widget(on: bool, ctx: &egui::Context, name: &str, rect: egui::Rect) {
+    if on {
+        let s = ctx.pixels_per_point();
+        log_line(&format!(
+            "viewer: widget {name} at x={:.0} y={:.0} w={:.0} h={:.0} px",
+            rect.min.x * s,
+            rect.min.y * s,
+            rect.width() * s,
+            rect.height() * s
+        ));
+    }
 }
 
 impl ViewerApp {
@@ -100,8 +131,10 @@ impl ViewerApp {
             errors: Vec::new(),
             gpu: false,
             export_dir: "out".into(),
+            log_widgets: false,
             ctx: None,
             exports: Vec::new(),
+            arrived: Default::default(),
         }
     }
 
@@ -160,7 +193,8 @@ impl ViewerApp {
         if let Some(msg) = self.fracture.poll() {
             self.status = msg;
         }
-        for msg in self.blast.poll() {
+        self.blast.log_digests = self.log_widgets;
+        for msg in self.blast.poll(&ctx) {
             match msg {
                 Ok(m) => self.status = m,
                 Err(e) => self.error(e),
@@ -491,14 +525,13 @@ impl ViewerApp {
         }
         let format = pattern::ExportFormat::from_name(kind)
             .ok_or_else(|| format!("unknown export format {kind}: expected PNG, SVG or JSON"))?;
-        let path = self
-            .export_dir
-            .join(format!("pattern.{}", format.extension()));
+        let name = format!("pattern.{}", format.extension());
+        let dir = self.export_dir.clone();
         let (send, recv) = std::sync::mpsc::channel();
         let ctx = self.ctx.clone();
-        std::thread::spawn(move || {
-            let result =
-                pattern::export(&s, format, &path).map(|()| format!("wrote {}", path.display()));
+        crate::platform::spawn("pattern export", move || {
+            let result = pattern::export_bytes(&s, format)
+                .and_then(|bytes| crate::platform::save(&dir, &name, &bytes));
             let _ = send.send(result);
             if let Some(ctx) = ctx {
                 ctx.request_repaint();
@@ -559,9 +592,40 @@ impl ViewerApp {
     fn handle_dropped_files(&mut self, ctx: &egui::Context) {
         let dropped = ctx.input(|i| i.raw.dropped_files.clone());
         for file in dropped {
-            let path = file.path().to_path_buf();
             self.settings.mode = Mode::Blast;
-            match self.blast.open_path(ctx, &mut self.settings.blast, &path) {
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                let path = file.path().to_path_buf();
+                match self.blast.open_path(ctx, &mut self.settings.blast, &path) {
+                    Ok(msg) => self.status = msg,
+                    Err(e) => self.error(e),
+                }
+            }
+            // The browser gives the file's name and reads its bytes later.
+            #[cfg(target_arch = "wasm32")]
+            {
+                let (arrived, ctx) = (self.arrived.clone(), ctx.clone());
+                wasm_bindgen_futures::spawn_local(async move {
+                    let name = file.path().display().to_string();
+                    let bytes = file.bytes_async().await;
+                    if let Ok(mut a) = arrived.lock() {
+                        a.push((name, bytes));
+                    }
+                    ctx.request_repaint();
+                });
+                self.status = "reading the dropped file…".into();
+            }
+        }
+        let arrived = self
+            .arrived
+            .lock()
+            .map(|mut a| std::mem::take(&mut *a))
+            .unwrap_or_default();
+        for (name, bytes) in arrived {
+            let opened = bytes
+                .map_err(|e| format!("{name}: {e}"))
+                .and_then(|b| self.blast.open_bytes(&mut self.settings.blast, &name, &b));
+            match opened {
                 Ok(msg) => self.status = msg,
                 Err(e) => self.error(e),
             }
@@ -579,7 +643,8 @@ impl eframe::App for ViewerApp {
     }
 }
 
-/// Starts the viewer window; returns when it closes.
+/// Starts the viewer window; returns when it closes. (In the browser the page starts it: see
+/// `web`.)
 ///
 /// Environment: `VIEWER_MODE=fracture|blast` opens that mode; `VIEWER_EXIT_AFTER_S=N` closes
 /// the window after N seconds and prints frame-time statistics (CI's real-window check under
@@ -588,6 +653,7 @@ impl eframe::App for ViewerApp {
 ///
 /// # Errors
 /// eframe's error when no window or GPU context can be created.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run() -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
@@ -625,6 +691,7 @@ pub fn run() -> eframe::Result {
 }
 
 /// Closes the window after a while and reports frame times (CI).
+#[cfg(not(target_arch = "wasm32"))]
 struct TimedExit {
     app: ViewerApp,
     started: std::time::Instant,
@@ -633,6 +700,7 @@ struct TimedExit {
     last: Option<std::time::Instant>,
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl eframe::App for TimedExit {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let now = std::time::Instant::now();

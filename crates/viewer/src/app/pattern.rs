@@ -31,7 +31,9 @@
 //! length in proportion to σ1 over the largest σ1 of the ticks (none where σ1 is a
 //! compression), its colour σ1 on a blue–amber–red ramp ([`sigma_ramp`]).
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use crate::platform::Instant;
 
 use bake::pattern::{Grown, LoadReport, PatternDrawing};
 use blast_core::curves::{Burst, Charge};
@@ -695,6 +697,15 @@ pub fn export(
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("{}: cannot create the directory: {e}", dir.display()))?;
     }
+    let bytes = export_bytes(settings, format)?;
+    bake::mesh_io::write_atomic(path, &bytes).map_err(|e| e.to_string())
+}
+
+/// The bytes [`export`] writes.
+///
+/// # Errors
+/// A one-line message: a bad parameter, a triangulation failure.
+pub fn export_bytes(settings: &PatternSettings, format: ExportFormat) -> Result<Vec<u8>, String> {
     let growth = grow_settings(settings)?;
     let drawing = match &growth.grown {
         Some(grown) => grown.drawing(),
@@ -718,7 +729,7 @@ pub fn export(
         }
         .into_bytes(),
     };
-    bake::mesh_io::write_atomic(path, &bytes).map_err(|e| e.to_string())
+    Ok(bytes)
 }
 
 #[cfg(test)]

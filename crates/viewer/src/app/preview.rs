@@ -30,8 +30,28 @@ pub fn scene_document(scene: &LoadedScene) -> Result<Document, String> {
 /// # Errors
 /// A message naming the file when it cannot be read or holds no meshes.
 pub fn read_animated_gltf(path: &Path) -> Result<Document, String> {
-    let name = path.display();
-    let (gdoc, buffers, _) = gltf::import(path).map_err(|e| {
+    document_of(&path.display().to_string(), gltf::import(path))
+}
+
+/// [`read_animated_gltf`] of a file's bytes (a file dropped on the browser's page): a `.glb`,
+/// or a `.gltf` with its buffers embedded; `name` names it in messages.
+///
+/// # Errors
+/// As [`read_animated_gltf`].
+pub fn read_animated_gltf_bytes(name: &str, bytes: &[u8]) -> Result<Document, String> {
+    document_of(name, gltf::import_slice(bytes))
+}
+
+/// The document of an imported glTF file called `name`.
+fn document_of(
+    name: &str,
+    imported: gltf::Result<(
+        gltf::Document,
+        Vec<gltf::buffer::Data>,
+        Vec<gltf::image::Data>,
+    )>,
+) -> Result<Document, String> {
+    let (gdoc, buffers, _) = imported.map_err(|e| {
         format!(
             "{name}: cannot read glTF: {}",
             e.to_string().lines().next().unwrap_or("")

@@ -1,12 +1,16 @@
-//! Background work off the UI thread: one thread per kind of job, latest request wins.
+//! Background work off the UI thread: one thread per kind of job, latest request wins. In
+//! the browser, which has no threads, the newest request runs when the UI next polls.
 
+#[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc::{self, Receiver, Sender, TryRecvError};
+#[cfg(not(target_arch = "wasm32"))]
 use std::thread;
 
 /// A background thread that runs `job` on the newest request it has received and sends the
 /// result back. Requests queued while a job runs are collapsed to the newest one, so dragging
 /// a slider never builds a backlog. The UI polls [`Worker::poll`] each frame; the thread asks
 /// egui for a repaint when a result is ready.
+#[cfg(not(target_arch = "wasm32"))]
 #[derive(Debug)]
 pub struct Worker<Req, Resp> {
     requests: Sender<(u64, Req)>,
@@ -15,6 +19,7 @@ pub struct Worker<Req, Resp> {
     received: u64,
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl<Req: Send + 'static, Resp: Send + 'static> Worker<Req, Resp> {
     /// Starts the thread (named `name`). `repaint` is called after each result is sent.
     pub fn spawn(
@@ -76,6 +81,64 @@ impl<Req: Send + 'static, Resp: Send + 'static> Worker<Req, Resp> {
     /// Whether a request is still being worked on.
     pub fn busy(&self) -> bool {
         self.received < self.sent
+    }
+
+    /// Id of the newest request sent.
+    pub fn latest(&self) -> u64 {
+        self.sent
+    }
+}
+
+/// The browser's worker: no thread; [`Worker::poll`] runs the newest request.
+#[cfg(target_arch = "wasm32")]
+pub struct Worker<Req, Resp> {
+    job: Box<dyn FnMut(Req) -> Resp>,
+    pending: Option<(u64, Req)>,
+    sent: u64,
+}
+
+#[cfg(target_arch = "wasm32")]
+impl<Req, Resp> std::fmt::Debug for Worker<Req, Resp> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Worker")
+            .field("sent", &self.sent)
+            .field("pending", &self.pending.is_some())
+            .finish_non_exhaustive()
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+impl<Req: 'static, Resp: 'static> Worker<Req, Resp> {
+    /// Keeps `job` for [`Worker::poll`] (`name` and `repaint` are the desktop's).
+    pub fn spawn(
+        name: &str,
+        job: impl FnMut(Req) -> Resp + Send + 'static,
+        repaint: impl Fn() + Send + 'static,
+    ) -> Self {
+        let _ = (name, repaint);
+        Self {
+            job: Box::new(job),
+            pending: None,
+            sent: 0,
+        }
+    }
+
+    /// Queues `req` (replacing one not yet run); returns its id (increasing).
+    pub fn request(&mut self, req: Req) -> u64 {
+        self.sent += 1;
+        self.pending = Some((self.sent, req));
+        self.sent
+    }
+
+    /// Runs the newest request, if any, and returns its result.
+    pub fn poll(&mut self) -> Option<(u64, Resp)> {
+        let (id, req) = self.pending.take()?;
+        Some((id, (self.job)(req)))
+    }
+
+    /// Whether a request waits to run.
+    pub fn busy(&self) -> bool {
+        self.pending.is_some()
     }
 
     /// Id of the newest request sent.

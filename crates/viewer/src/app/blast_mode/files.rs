@@ -8,7 +8,22 @@ impl BlastMode {
     /// # Errors
     /// The scene loader's message (file, field, problem).
     pub fn open_scene(&mut self, name_or_path: &str) -> Result<String, String> {
+        if crate::platform::WEB
+            && !bake::scene::BUILT_IN
+                .iter()
+                .any(|(n, _)| *n == name_or_path)
+        {
+            return Err(format!(
+                "{name_or_path}: the browser cannot open files by path; drop the file on the \
+                 page instead, or pick a built-in scene"
+            ));
+        }
         let loaded = LoadedScene::open(name_or_path).map_err(|e| e.to_string())?;
+        self.open_loaded(loaded)
+    }
+
+    /// Shows `loaded`, still, with the knobs set to its values.
+    fn open_loaded(&mut self, loaded: LoadedScene) -> Result<String, String> {
         let doc = preview::scene_document(&loaded)?;
         let c = &loaded.scene.charges[0];
         let standoff = DVec3::from_array(c.position).distance(target_point(&loaded));
@@ -27,6 +42,56 @@ impl BlastMode {
         );
         self.loaded = Some(loaded);
         self.show(doc, false);
+        Ok(msg)
+    }
+
+    /// Opens a file dropped on the page from its bytes (the browser gives no path): a scene
+    /// (`.toml`; the meshes it names by path cannot be read there) or a glTF (`.glb`/`.gltf`,
+    /// embedded buffers only), as [`Self::open_path`].
+    ///
+    /// # Errors
+    /// A message naming the file and the problem; the current scene stays.
+    pub fn open_bytes(
+        &mut self,
+        settings: &mut BlastSettings,
+        name: &str,
+        bytes: &[u8],
+    ) -> Result<String, String> {
+        let ext = Path::new(name)
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .unwrap_or_default();
+        let msg = match ext.as_str() {
+            "toml" => {
+                let text = std::str::from_utf8(bytes)
+                    .map_err(|_| format!("{name}: not a text (UTF-8) scene file"))?;
+                let loaded = LoadedScene::from_toml(text, name, Path::new("."))
+                    .map_err(|e| e.to_string())?;
+                self.open_loaded(loaded)?
+            }
+            "glb" | "gltf" => {
+                let doc = preview::read_animated_gltf_bytes(name, bytes)?;
+                if doc.animations.is_empty() {
+                    return Err(format!(
+                        "{name}: a still mesh needs its file on disk to simulate; in the \
+                         browser, drop a baked (animated) .glb or a scene (.toml)"
+                    ));
+                }
+                self.loaded = None;
+                self.knobs = None;
+                let n = doc.nodes.len();
+                let d = doc.animations[0].times.last().copied().unwrap_or(0.0);
+                self.show(doc, true);
+                format!("playing {name}: {n} nodes, {d:.2} s")
+            }
+            _ => {
+                return Err(format!(
+                    "{name}: not a scene (.toml) or glTF (.glb, .gltf) file"
+                ));
+            }
+        };
+        settings.scene = name.into();
         Ok(msg)
     }
 
@@ -125,8 +190,8 @@ impl BlastMode {
         Ok(format!("loaded mesh {}", path.display()))
     }
 
-    /// Writes the shown animation as `<name>.glb` into `dir` (atomically), the bytes `bake`
-    /// writes for the same scene.
+    /// Writes the shown animation as `<name>.glb` into `dir` (atomically; in the browser, a
+    /// download), the bytes `bake` writes for the same scene.
     ///
     /// # Errors
     /// A message naming the file.
@@ -140,13 +205,6 @@ impl BlastMode {
             .as_ref()
             .map_or("animation".to_string(), |s| s.scene.name.clone());
         let bytes = doc.to_glb().map_err(|e| e.to_string())?;
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        let path = dir.join(format!("{name}.glb"));
-        bake::mesh_io::write_atomic(&path, &bytes).map_err(|e| e.to_string())?;
-        Ok(format!(
-            "wrote {} ({} KiB)",
-            path.display(),
-            bytes.len() / 1024
-        ))
+        crate::platform::save(dir, &format!("{name}.glb"), &bytes)
     }
 }

@@ -10,10 +10,10 @@ use glam::{DVec3, Vec3};
 
 mod files;
 mod plots;
+pub mod run;
 mod ui;
 
 use super::preview;
-use super::worker::Worker;
 use crate::render::{Extras, NodeGpu, OrbitCamera, SceneModel, View};
 use bake::glb::Document;
 use bake::pulses::BodyPulses;
@@ -85,9 +85,15 @@ pub fn simulate(
     scene: &LoadedScene,
     progress: impl FnMut(bake::Progress),
 ) -> Result<Simulated, String> {
-    let start = std::time::Instant::now();
+    let start = crate::platform::Instant::now();
     let baked = bake::simulate_with(scene, &bake::Overrides::default(), progress)
         .map_err(|e| e.to_string())?;
+    Ok(simulated(baked, scene, start.elapsed().as_secs_f64()))
+}
+
+/// The viewer's result of a bake of `scene` that took `seconds`: its document, pulses and
+/// summary line.
+pub(crate) fn simulated(baked: bake::Baked, scene: &LoadedScene, seconds: f64) -> Simulated {
     let doc = baked.to_document();
     let pulses = baked.bodies.iter().map(|b| baked.pulses(b)).collect();
     let fragments = baked.bodies.iter().filter(|b| b.fragment).count();
@@ -109,12 +115,12 @@ pub fn simulate(
     if let Some((name, v)) = baked.fastest() {
         summary += &format!(", fastest {name} {v:.1} m/s");
     }
-    summary += &format!(" ({:.2} s)", start.elapsed().as_secs_f64());
-    Ok(Simulated {
+    summary += &format!(" ({seconds:.2} s)");
+    Simulated {
         doc,
         summary,
         pulses,
-    })
+    }
 }
 
 /// The Blast mode's model.
@@ -142,10 +148,8 @@ pub struct BlastMode {
     pub path_text: String,
     /// Where Export glTF writes (the app sets it; empty means `out`).
     pub export_dir: std::path::PathBuf,
-    worker: Option<Worker<LoadedScene, Result<Simulated, String>>>,
-    progress: Arc<std::sync::atomic::AtomicU32>,
-    /// What the running simulation is doing: its phase, simulated time and bodies awake.
-    phase: Arc<std::sync::Mutex<String>>,
+    /// The running simulation.
+    runner: Option<run::Runner>,
     poses: Arc<Vec<NodeGpu>>,
     charges: Vec<(Vec3, f32)>,
     /// The simulated pulses, parallel to the document's nodes (empty for a preview or a file).
@@ -155,6 +159,16 @@ pub struct BlastMode {
     /// The panel chosen for the single-panel plot (an index into the body's struck panels).
     pub chosen_panel: Option<usize>,
     pending: Vec<Result<String, String>>,
+    /// Print each finished simulation's `.glb` size and digest (the browser test compares it
+    /// with the native bake's).
+    pub log_digests: bool,
+}
+
+/// The 64-bit FNV-1a hash of `bytes`.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
 /// The object the charge is aimed at: the first fracturing pane, else the first object.
@@ -179,8 +193,13 @@ impl BlastMode {
             sim.contacts = k.contacts;
             let c = &mut s.scene.charges[0];
             c.mass = k.charge_mass;
-            let dir = (DVec3::from_array(c.position) - target).normalize_or(DVec3::Z);
-            c.position = (target + dir * k.standoff).to_array();
+            let offset = DVec3::from_array(c.position) - target;
+            // Moved only when the slider moved: the scene's own position to the bit otherwise,
+            // so an untouched scene simulates to the bytes `bake` writes for it.
+            if k.standoff != offset.length() {
+                let dir = offset.normalize_or(DVec3::Z);
+                c.position = (target + dir * k.standoff).to_array();
+            }
         }
         Some(s)
     }
@@ -235,70 +254,68 @@ impl BlastMode {
         self.pulses = Arc::new(sim.pulses);
     }
 
-    /// Starts the simulation of the tuned scene in the background.
+    /// Starts the simulation of the tuned scene in the background (a running one is
+    /// cancelled).
     pub fn simulate(&mut self, ctx: &egui::Context) -> Result<String, String> {
         let scene = self.tuned_scene().ok_or("no scene loaded")?;
-        let progress = self.progress.clone();
-        progress.store(0, std::sync::atomic::Ordering::Relaxed);
-        let phase = self.phase.clone();
-        if let Ok(mut p) = phase.lock() {
-            p.clear();
+        if let Some(mut old) = self.runner.take() {
+            old.cancel();
         }
-        let worker = self.worker.get_or_insert_with(|| {
-            let ctx = ctx.clone();
-            let repaint = ctx.clone();
-            Worker::spawn(
-                "blast simulation",
-                move |s: LoadedScene| {
-                    let mut last = (0u32, None);
-                    simulate(&s, |p| {
-                        let pct = (p.fraction.clamp(0.0, 1.0) * 100.0) as u32;
-                        if (pct, Some(p.phase)) != last {
-                            last = (pct, Some(p.phase));
-                            progress.store(pct, std::sync::atomic::Ordering::Relaxed);
-                            if let Ok(mut text) = phase.lock() {
-                                *text = match p.phase {
-                                    bake::Phase::Fracture => "fracture".into(),
-                                    ph => {
-                                        format!("{} {:.2} s, {} awake", ph.name(), p.time, p.awake)
-                                    }
-                                };
-                            }
-                            repaint.request_repaint();
-                        }
-                    })
-                },
-                move || ctx.request_repaint(),
-            )
-        });
-        worker.request(scene);
+        self.runner = Some(run::Runner::start(scene, ctx));
         Ok("simulating…".into())
+    }
+
+    /// Stops the running simulation at once; the shown scene stays. (On the desktop its
+    /// thread ends at its next sample, or once the crack patterns have grown, and its result
+    /// is dropped.)
+    pub fn cancel(&mut self) {
+        if let Some(mut r) = self.runner.take() {
+            r.cancel();
+            self.pending.push(Ok(run::CANCELLED.into()));
+        }
     }
 
     /// Whether a simulation is running.
     pub fn busy(&self) -> bool {
-        self.worker.as_ref().is_some_and(Worker::busy)
+        self.runner.is_some()
     }
 
     /// Simulation progress, percent.
     pub fn progress(&self) -> u32 {
-        self.progress.load(std::sync::atomic::Ordering::Relaxed)
+        self.runner
+            .as_ref()
+            .map_or(0, |r| (r.status().fraction * 100.0) as u32)
     }
 
-    /// What the running simulation is doing (empty before its first report).
+    /// What the running simulation is doing (empty when none runs).
     pub fn phase(&self) -> String {
-        self.phase.lock().map(|p| p.clone()).unwrap_or_default()
+        self.runner
+            .as_ref()
+            .map(|r| r.status().text)
+            .unwrap_or_default()
     }
 
-    /// Messages from background work since the last call.
-    pub fn poll(&mut self) -> Vec<Result<String, String>> {
+    /// Messages from background work since the last call; runs the browser's simulation a
+    /// slice further.
+    pub fn poll(&mut self, ctx: &egui::Context) -> Vec<Result<String, String>> {
         let mut out = std::mem::take(&mut self.pending);
-        if let Some((_, result)) = self.worker.as_mut().and_then(Worker::poll) {
+        if let Some(result) = self.runner.as_mut().and_then(|r| r.poll(ctx)) {
+            self.runner = None;
             match result {
                 Ok(sim) => {
                     out.push(Ok(sim.summary.clone()));
+                    if self.log_digests
+                        && let Ok(bytes) = sim.doc.to_glb()
+                    {
+                        crate::app::log_line(&format!(
+                            "viewer: simulated glb {} bytes, fnv1a64 {:#018x}",
+                            bytes.len(),
+                            fnv1a64(&bytes)
+                        ));
+                    }
                     self.show_simulation(sim);
                 }
+                Err(e) if e == run::CANCELLED => out.push(Ok(e)),
                 Err(e) => out.push(Err(e)),
             }
         }

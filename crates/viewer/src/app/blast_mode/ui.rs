@@ -147,27 +147,37 @@ impl BlastMode {
             {
                 self.show(doc, false);
             }
-            let label = if self.busy() {
-                match self.phase() {
-                    phase if phase.is_empty() => format!("Simulating… {}%", self.progress()),
-                    phase => format!("Simulating… {}% ({phase})", self.progress()),
+            if self.busy() {
+                let (pct, phase) = (self.progress(), self.phase());
+                ui.add(
+                    egui::ProgressBar::new(pct as f32 / 100.0)
+                        .text(format!("Simulating… {pct}% ({phase})")),
+                );
+                if ui
+                    .button("Cancel")
+                    .on_hover_text("stop the simulation; the scene stays")
+                    .clicked()
+                {
+                    self.cancel();
                 }
             } else {
-                "Simulate".into()
-            };
-            if ui
-                .add_enabled(!self.busy(), egui::Button::new(label))
-                .clicked()
-            {
-                match self.simulate(ctx) {
-                    Ok(m) => self.pending.push(Ok(m)),
-                    Err(e) => errors.push(e),
+                let simulate = ui.button("Simulate");
+                crate::app::log_widget(self.log_digests, ctx, "Simulate", simulate.rect);
+                if simulate.clicked() {
+                    match self.simulate(ctx) {
+                        Ok(m) => self.pending.push(Ok(m)),
+                        Err(e) => errors.push(e),
+                    }
                 }
             }
             if self.animated
                 && ui
                     .button("Export glTF")
-                    .on_hover_text("writes out/<scene>.glb")
+                    .on_hover_text(if crate::platform::WEB {
+                        "downloads <scene>.glb"
+                    } else {
+                        "writes out/<scene>.glb"
+                    })
                     .clicked()
             {
                 let dir = if self.export_dir.as_os_str().is_empty() {
