@@ -105,10 +105,19 @@ pub fn log_line(text: &str) {
     eprintln!("{text}");
 }
 
-/// Logs `response`'s rectangle in physical pixels as `viewer: widget NAME at x= y= w= h= px`
-/// when `on` (the browser test finds the widgets it drives by these lines).
+/// Logs `rect` (a widget's) in physical pixels as `viewer: widget NAME at x= y= w= h= px`
+/// when `on` and it has moved since it was last logged (the browser test finds the widgets it
+/// drives by these lines).
 pub fn log_widget(on: bool, ctx: &egui::Context, name: &str, rect: egui::Rect) {
-    if on {
+    let id = egui::Id::unique(("logged widget", name));
+    // Once per place, not every frame.
+    let moved = on
+        && ctx.data_mut(|d| {
+            let before = d.get_temp::<egui::Rect>(id);
+            d.insert_temp(id, rect);
+            before != Some(rect)
+        });
+    if moved {
         let s = ctx.pixels_per_point();
         log_line(&format!(
             "viewer: widget {name} at x={:.0} y={:.0} w={:.0} h={:.0} px",
@@ -160,7 +169,7 @@ impl ViewerApp {
     /// Reports `e` in the window (and on stderr).
     pub fn error(&mut self, e: impl Into<String>) {
         let e = e.into();
-        eprintln!("viewer: {e}");
+        log_line(&format!("viewer: {e}"));
         self.status = format!("error: {e}");
         self.errors.push(e);
         if self.errors.len() > 5 {
@@ -171,6 +180,9 @@ impl ViewerApp {
     /// One frame of the whole UI into `ui` (the root).
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
+        if self.ctx.is_none() && self.log_widgets {
+            log_line("viewer: first frame");
+        }
         self.ctx.get_or_insert_with(|| ctx.clone());
         let mut finished = Vec::new();
         self.exports.retain(|r| match r.try_recv() {
@@ -191,6 +203,9 @@ impl ViewerApp {
         self.handle_keys(&ctx);
         // Background results.
         if let Some(msg) = self.fracture.poll() {
+            if self.log_widgets {
+                log_line(&format!("viewer: pattern {msg}"));
+            }
             self.status = msg;
         }
         self.blast.log_digests = self.log_widgets;
@@ -277,10 +292,11 @@ impl ViewerApp {
     fn fracture_controls(&mut self, ui: &mut egui::Ui) {
         let s = &mut self.settings.pattern;
         ui.heading("Crack pattern");
-        ui.add(
+        let branch = ui.add(
             egui::Slider::new(&mut s.branch_angle_deg, 1.0..=179.0)
                 .text("Branch angle between children (°)"),
         );
+        log_widget(self.log_widgets, ui.ctx(), "branch-angle", branch.rect);
         ui.add(
             egui::Slider::new(&mut s.angle_variation_deg, 0.0..=180.0).text("Angle variation (°)"),
         );

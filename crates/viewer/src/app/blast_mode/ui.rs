@@ -304,6 +304,7 @@ impl BlastMode {
             let (o, d) = cam.ray(ndc, aspect);
             self.selected = m.pick(o, d, self.time);
         }
+        crate::app::log_widget(self.log_digests, ui.ctx(), "3D-view", rect);
         let Some(model) = self.model.clone() else {
             return;
         };
