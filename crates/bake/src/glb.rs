@@ -1,14 +1,16 @@
 //! A small, deterministic writer for binary glTF 2.0 (`.glb`) with node animation.
 //!
 //! The bake writes one node per fragment or object, meshes shared where identical, PBR materials
-//! (glass through `KHR_materials_transmission` with alpha blending as the fallback for viewers
-//! without the extension) and one animation with a translation and a rotation channel per
-//! moving node. Everything is laid out in one binary buffer; JSON keys are sorted, so the same
+//! (glass through `KHR_materials_transmission`, `KHR_materials_volume` and `KHR_materials_ior`,
+//! opaque and pale for viewers without them) and one animation with a translation and a rotation
+//! channel per moving node, and a scale channel with `STEP` interpolation per node that is shown
+//! or hidden at some time ([`Visibility`]: a pane whole until it breaks, its shards after). Everything is laid out in one binary buffer; JSON keys are sorted, so the same
 //! document gives the same bytes on every run and platform.
 //!
 //! # What the file holds
 //!
-//! Only core glTF 2.0 is used (no extension is required), so every glTF reader opens the file.
+//! Only core glTF 2.0 is required (the material extensions are used, none required), so every
+//! glTF reader opens the file.
 //! What makes it smaller than one float per value and sample:
 //!
 //! - **Keys where the motion needs them.** A sample that linear interpolation between the keys
@@ -112,6 +114,22 @@ pub enum AlphaMode {
     Blend,
 }
 
+/// `KHR_materials_volume`: the material is the surface of a solid of this thickness and colour
+/// (glass), which light passing through it ([`Material::transmission`]) is tinted by.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Volume {
+    /// Thickness of the solid under the surface, m (`thicknessFactor`; the glTF unit is the
+    /// mesh's, metres here). At least 0.
+    pub thickness: f32,
+    /// Distance, m, over which light inside the solid is tinted to [`Self::attenuation_color`]
+    /// (`attenuationDistance`: white light comes out in that colour after that distance).
+    /// Positive.
+    pub attenuation_distance: f32,
+    /// Linear RGB colour that white light has after [`Self::attenuation_distance`] inside, each
+    /// 0 to 1 (`attenuationColor`).
+    pub attenuation_color: [f32; 3],
+}
+
 /// A metallic-roughness PBR material.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
@@ -125,8 +143,12 @@ pub struct Material {
     pub roughness: f32,
     /// Alpha mode.
     pub alpha_mode: AlphaMode,
-    /// `KHR_materials_transmission` factor (glass), if any.
+    /// `KHR_materials_transmission` factor (glass), 0 to 1, if any.
     pub transmission: Option<f32>,
+    /// `KHR_materials_ior`: index of refraction, 1 or more, if any (glTF's default is 1.5).
+    pub ior: Option<f32>,
+    /// `KHR_materials_volume`, if any: only with a [`Self::transmission`].
+    pub volume: Option<Volume>,
     /// Whether back faces are drawn.
     pub double_sided: bool,
 }
@@ -168,6 +190,31 @@ pub struct Animation {
     pub tracks: Vec<Track>,
 }
 
+/// When a node is drawn: from each key time on (until the next), shown or hidden. Written as a
+/// scale channel with `STEP` interpolation in the document's first animation (scale 1 shown,
+/// 0 hidden; the node's own scale stays glTF's default 1), which every glTF animation player
+/// plays. Before its first key, a node is as at its first key. A node without one is always
+/// shown.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Visibility {
+    /// Index into [`Document::nodes`].
+    pub node: usize,
+    /// Key times in seconds (0 or more, strictly increasing), and whether the node is shown
+    /// from each on. At least one.
+    pub keys: Vec<(f32, bool)>,
+}
+
+impl Visibility {
+    /// Whether the node is shown at time `t` (s): as at the last key at or before `t`, or at
+    /// the first key before it.
+    pub fn shown_at(&self, t: f32) -> bool {
+        let k = self.keys.partition_point(|&(s, _)| s <= t);
+        self.keys
+            .get(k.saturating_sub(1))
+            .is_none_or(|&(_, shown)| shown)
+    }
+}
+
 /// A whole glTF document: one scene holding every node at the root.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Document {
@@ -179,6 +226,9 @@ pub struct Document {
     pub nodes: Vec<Node>,
     /// Animations.
     pub animations: Vec<Animation>,
+    /// The nodes that are shown only some of the time, at most one entry per node: written
+    /// into the first animation, which a document with any must have.
+    pub visibility: Vec<Visibility>,
 }
 
 /// A problem that makes a [`Document`] unwritable.
@@ -216,15 +266,17 @@ enum Shared {
     Times,
     Translations,
     Rotations,
+    Scales,
 }
 
 impl Shared {
-    const ALL: [Self; 5] = [
+    const ALL: [Self; 6] = [
         Self::Indices16,
         Self::Indices32,
         Self::Times,
         Self::Translations,
         Self::Rotations,
+        Self::Scales,
     ];
 }
 
@@ -250,10 +302,12 @@ struct Writer {
     /// Each mesh's interleaved vertices, and their stride.
     vertices: Vec<(Vec<u8>, usize)>,
     /// The shared views' bytes, by [`Shared`].
-    shared: [Vec<u8>; 5],
+    shared: [Vec<u8>; 6],
     accessors: Vec<Accessor>,
     /// Animation input accessors by their key times (`f32` bits), so that equal ones are shared.
     inputs: HashMap<Vec<u32>, usize>,
+    /// Scale output accessors by their values (shown or not), so that equal ones are shared.
+    scales: HashMap<Vec<bool>, usize>,
 }
 
 impl Writer {
@@ -328,6 +382,34 @@ impl Writer {
         };
         self.inputs.insert(bits, a);
         a
+    }
+
+    /// The input and output accessors of a [`Visibility`]: its key times (shared with every
+    /// channel of the same times) and its scales, 1 shown and 0 hidden (shared with every node
+    /// shown and hidden alike).
+    fn visibility(&mut self, v: &Visibility) -> (usize, usize) {
+        let key_times: Vec<[f32; 1]> = v.keys.iter().map(|&(t, _)| [t]).collect();
+        let bits: Vec<u32> = key_times.iter().map(|t| t[0].to_bits()).collect();
+        let input = match self.inputs.get(&bits) {
+            Some(&a) => a,
+            None => {
+                let a = self.floats(Shared::Times, &key_times, "SCALAR", true);
+                self.inputs.insert(bits, a);
+                a
+            }
+        };
+        let shown: Vec<bool> = v.keys.iter().map(|&(_, shown)| shown).collect();
+        let output = match self.scales.get(&shown) {
+            Some(&a) => a,
+            None => {
+                let scales: Vec<[f32; 3]> =
+                    shown.iter().map(|&s| [f32::from(u8::from(s)); 3]).collect();
+                let a = self.floats(Shared::Scales, &scales, "VEC3", false);
+                self.scales.insert(shown, a);
+                a
+            }
+        };
+        (input, output)
     }
 
     /// The binary buffer, its views and the accessors as JSON: first each mesh's vertices (a
@@ -691,6 +773,9 @@ impl Document {
                 }
             }
         }
+        for m in &self.materials {
+            material_problem(m).map_or(Ok(()), |p| err(format!("material {}: {p}", m.name)))?;
+        }
         for (i, n) in self.nodes.iter().enumerate() {
             if n.mesh.is_some_and(|m| m >= self.meshes.len()) {
                 return err(format!("node {i} ({}) uses an unknown mesh", n.name));
@@ -733,6 +818,34 @@ impl Document {
                         a.name, t.node
                     ));
                 }
+            }
+        }
+        let mut seen = vec![false; self.nodes.len()];
+        for v in &self.visibility {
+            if v.node >= self.nodes.len() {
+                return err(format!("visibility of unknown node {}", v.node));
+            }
+            let name = &self.nodes[v.node].name;
+            if std::mem::replace(&mut seen[v.node], true) {
+                return err(format!(
+                    "node {} ({name}) has more than one visibility",
+                    v.node
+                ));
+            }
+            if self.animations.is_empty() {
+                return err(format!(
+                    "the visibility of node {} ({name}) needs an animation to go into",
+                    v.node
+                ));
+            }
+            let times_ok = v.keys.first().is_some_and(|k| k.0 >= 0.0)
+                && v.keys.iter().all(|k| k.0.is_finite())
+                && v.keys.windows(2).all(|w| w[1].0 > w[0].0);
+            if !times_ok {
+                return err(format!(
+                    "the visibility of node {} ({name}) needs key times of 0 s or more, strictly increasing",
+                    v.node
+                ));
             }
         }
         Ok(())
@@ -822,7 +935,7 @@ impl Document {
         }
 
         let mut animations = Vec::new();
-        for a in &self.animations {
+        for (ai, a) in self.animations.iter().enumerate() {
             // Where the animation's times are, once a channel has every sample from the first.
             let mut every = None;
             let mut samplers = Vec::new();
@@ -861,6 +974,14 @@ impl Document {
                     samplers
                         .push(json!({"input": input, "output": output, "interpolation": "LINEAR"}));
                 }
+            }
+            let visibility = if ai == 0 { &self.visibility[..] } else { &[] };
+            for v in visibility {
+                let (input, output) = w.visibility(v);
+                channels.push(
+                    json!({"sampler": samplers.len(), "target": {"node": v.node, "path": "scale"}}),
+                );
+                samplers.push(json!({"input": input, "output": output, "interpolation": "STEP"}));
             }
             let mut o = Map::new();
             o.insert("name".into(), json!(a.name));
@@ -905,11 +1026,27 @@ impl Document {
         if !materials.is_empty() {
             root.insert("materials".into(), Value::Array(materials));
         }
-        if self.materials.iter().any(|m| m.transmission.is_some()) {
-            root.insert(
-                "extensionsUsed".into(),
-                json!(["KHR_materials_transmission"]),
-            );
+        // The material extensions used, in name order; none is required (a viewer without one
+        // draws the material without it).
+        let used: Vec<&str> = [
+            (
+                "KHR_materials_ior",
+                self.materials.iter().any(|m| m.ior.is_some()),
+            ),
+            (
+                "KHR_materials_transmission",
+                self.materials.iter().any(|m| m.transmission.is_some()),
+            ),
+            (
+                "KHR_materials_volume",
+                self.materials.iter().any(|m| m.volume.is_some()),
+            ),
+        ]
+        .into_iter()
+        .filter_map(|(name, used)| used.then_some(name))
+        .collect();
+        if !used.is_empty() {
+            root.insert("extensionsUsed".into(), json!(used));
         }
         if !animations.is_empty() {
             root.insert("animations".into(), Value::Array(animations));
@@ -964,13 +1101,63 @@ fn material_json(m: &Material) -> Value {
     if m.double_sided {
         o.insert("doubleSided".into(), json!(true));
     }
+    let mut extensions = Map::new();
+    if let Some(ior) = m.ior {
+        extensions.insert("KHR_materials_ior".into(), json!({"ior": num(ior)}));
+    }
     if let Some(t) = m.transmission {
-        o.insert(
-            "extensions".into(),
-            json!({"KHR_materials_transmission": {"transmissionFactor": num(t)}}),
+        extensions.insert(
+            "KHR_materials_transmission".into(),
+            json!({"transmissionFactor": num(t)}),
         );
     }
+    if let Some(v) = m.volume {
+        extensions.insert(
+            "KHR_materials_volume".into(),
+            json!({
+                "thicknessFactor": num(v.thickness),
+                "attenuationDistance": num(v.attenuation_distance),
+                "attenuationColor": v.attenuation_color.map(num),
+            }),
+        );
+    }
+    if !extensions.is_empty() {
+        o.insert("extensions".into(), Value::Object(extensions));
+    }
     Value::Object(o)
+}
+
+/// What makes material `m` unwritable, if anything: a value out of its range (or not finite).
+fn material_problem(m: &Material) -> Option<String> {
+    let unit = |x: f32| (0.0..=1.0).contains(&x);
+    if !(m.base_color.iter().all(|&c| unit(c)) && unit(m.metallic) && unit(m.roughness)) {
+        return Some("base colour, metallic and roughness must each be in [0, 1]".into());
+    }
+    if m.transmission.is_some_and(|t| !unit(t)) {
+        return Some("the transmission must be in [0, 1]".into());
+    }
+    if m.ior.is_some_and(|n| !(n.is_finite() && n >= 1.0)) {
+        return Some(format!(
+            "the index of refraction is {:?}, must be a number of 1 or more",
+            m.ior
+        ));
+    }
+    if let Some(v) = m.volume {
+        if m.transmission.is_none() {
+            return Some("a volume needs a transmission".into());
+        }
+        let ok = v.thickness.is_finite()
+            && v.thickness >= 0.0
+            && v.attenuation_distance.is_finite()
+            && v.attenuation_distance > 0.0
+            && v.attenuation_color.iter().all(|&c| unit(c));
+        if !ok {
+            return Some(format!(
+                "volume {v:?}: the thickness must be 0 m or more, the attenuation distance a positive number of metres and the colour in [0, 1]"
+            ));
+        }
+    }
+    None
 }
 
 #[cfg(test)]
@@ -1020,6 +1207,8 @@ mod tests {
                 roughness: 0.05,
                 alpha_mode: AlphaMode::Blend,
                 transmission: Some(1.0),
+                ior: None,
+                volume: None,
                 double_sided: true,
             }],
             nodes: vec![
@@ -1038,6 +1227,7 @@ mod tests {
                     rotations: vec![[0.0, 0.0, 0.0, 1.0]; 3],
                 }],
             }],
+            visibility: vec![],
         }
     }
 
@@ -1136,6 +1326,137 @@ mod tests {
 
     const DOC_DIGEST: u64 = 0x52af_f6ea_ab87_88e6;
     const MOTION_DIGEST: u64 = 0x8381_f3b0_3d22_334a;
+
+    /// Two nodes hidden and shown at 0.4 s the other way round, one hidden from the start: a
+    /// `STEP` scale channel each, their key times and values shared where equal; a node's own
+    /// scale is left the default.
+    #[test]
+    fn visibility_is_written_as_step_scale_channels() {
+        use gltf::animation::util::ReadOutputs;
+        let mut d = doc();
+        d.nodes.push(node("c"));
+        let v = |node, keys: &[(f32, bool)]| Visibility {
+            node,
+            keys: keys.to_vec(),
+        };
+        d.visibility = vec![
+            v(0, &[(0.0, true), (0.4, false)]),
+            v(1, &[(0.0, false), (0.4, true)]),
+            v(2, &[(0.0, false)]),
+        ];
+        assert!(!d.visibility[0].shown_at(0.5) && d.visibility[0].shown_at(0.39));
+        assert!(d.visibility[1].shown_at(0.4) && !d.visibility[1].shown_at(-1.0));
+        let bytes = d.to_glb().unwrap();
+        let g = gltf::Gltf::from_slice(&bytes).unwrap();
+        let blob = g.blob.as_deref().unwrap();
+        let anim = g.animations().next().unwrap();
+        let scales: Vec<_> = anim
+            .channels()
+            .filter(|c| c.target().property() == gltf::animation::Property::Scale)
+            .map(|c| {
+                assert_eq!(
+                    c.sampler().interpolation(),
+                    gltf::animation::Interpolation::Step
+                );
+                let r = c.reader(|_| Some(blob));
+                let times: Vec<f32> = r.read_inputs().unwrap().collect();
+                let Some(ReadOutputs::Scales(s)) = r.read_outputs() else {
+                    panic!("scales");
+                };
+                let s: Vec<f32> = s.map(|x| x[0]).collect();
+                (c.target().node().index(), times, s)
+            })
+            .collect();
+        assert_eq!(
+            scales,
+            [
+                (0, vec![0.0, 0.4], vec![1.0, 0.0]),
+                (1, vec![0.0, 0.4], vec![0.0, 1.0]),
+                (2, vec![0.0], vec![0.0]),
+            ]
+        );
+        let samplers: Vec<_> = anim.samplers().collect();
+        let n = samplers.len();
+        assert_eq!(
+            samplers[n - 3].input().index(),
+            samplers[n - 2].input().index()
+        );
+        assert_ne!(
+            samplers[n - 3].output().index(),
+            samplers[n - 2].output().index()
+        );
+        // Shared: the two nodes' key times; each of the three its own values.
+        assert_ne!(
+            samplers[n - 1].output().index(),
+            samplers[n - 2].output().index()
+        );
+        assert!(g.nodes().all(|n| n.transform().decomposed().2 == [1.0; 3]));
+        // Refused: keys out of order or negative, two for a node, an unknown node, none at
+        // all, or no animation to go into.
+        for keys in [
+            vec![(0.4, true), (0.0, false)],
+            vec![(-0.1, true)],
+            vec![(0.0, true), (f32::NAN, false)],
+            vec![],
+        ] {
+            let mut bad = d.clone();
+            bad.visibility[0].keys = keys.clone();
+            assert!(bad.to_glb().is_err(), "{keys:?}");
+        }
+        let mut bad = d.clone();
+        bad.visibility[1].node = 0;
+        assert!(bad.to_glb().is_err());
+        bad.visibility[1].node = 9;
+        assert!(bad.to_glb().is_err());
+        let mut bad = d.clone();
+        bad.animations.clear();
+        assert!(bad.to_glb().is_err());
+    }
+
+    #[test]
+    fn material_extensions_are_written_and_bad_values_refused() {
+        let mut d = doc();
+        d.materials[0].ior = Some(1.52);
+        d.materials[0].volume = Some(Volume {
+            thickness: 0.006,
+            attenuation_distance: 0.5,
+            attenuation_color: [0.8, 0.93, 0.85],
+        });
+        let bytes = d.to_glb().unwrap();
+        let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+        let json: serde_json::Value = serde_json::from_slice(&bytes[20..20 + len]).unwrap();
+        let ext = &json["materials"][0]["extensions"];
+        assert_eq!(ext["KHR_materials_ior"]["ior"], 1.52);
+        assert_eq!(ext["KHR_materials_volume"]["thicknessFactor"], 0.006);
+        assert_eq!(ext["KHR_materials_volume"]["attenuationDistance"], 0.5);
+        assert_eq!(
+            ext["KHR_materials_volume"]["attenuationColor"],
+            serde_json::json!([0.8, 0.93, 0.85])
+        );
+        assert_eq!(
+            json["extensionsUsed"],
+            serde_json::json!([
+                "KHR_materials_ior",
+                "KHR_materials_transmission",
+                "KHR_materials_volume"
+            ])
+        );
+        let bad = |f: &dyn Fn(&mut Material)| {
+            let mut b = d.clone();
+            f(&mut b.materials[0]);
+            b.to_glb().is_err()
+        };
+        assert!(bad(&|m| m.ior = Some(f32::NAN)));
+        assert!(bad(&|m| m.ior = Some(0.5)));
+        assert!(bad(&|m| m.transmission = Some(1.5)));
+        assert!(bad(&|m| m.base_color[0] = f32::INFINITY));
+        assert!(bad(&|m| m.transmission = None));
+        assert!(bad(
+            &|m| m.volume.as_mut().unwrap().attenuation_distance = 0.0
+        ));
+        assert!(bad(&|m| m.volume.as_mut().unwrap().thickness = -1.0));
+        assert!(!bad(&|m| m.roughness = 1.0));
+    }
 
     #[test]
     fn bad_documents_are_refused() {
@@ -1264,6 +1585,7 @@ mod tests {
                     },
                 ],
             }],
+            visibility: vec![],
         }
     }
 

@@ -163,11 +163,13 @@ fn every_built_in_scene_bakes_to_a_file_an_independent_reader_accepts() {
         }
         let glb = std::fs::read(&report.files[0]).unwrap();
         let g = gltf::Gltf::from_slice(&glb).unwrap_or_else(|e| panic!("{name}: {e}"));
-        // One node per body, and the floor where the scene has a ground to land on.
+        // One node per body, one per broken pane (whole until it breaks), and the floor where
+        // the scene has a ground to land on.
         let floor = usize::from(report.baked.floor().is_some());
+        let broken = report.baked.broken_panes();
         assert_eq!(
             g.nodes().count(),
-            report.baked.bodies.len() + floor,
+            report.baked.bodies.len() + broken.len() + floor,
             "{name}"
         );
         if floor == 1 {
@@ -176,10 +178,25 @@ fn every_built_in_scene_bakes_to_a_file_an_independent_reader_accepts() {
         }
         let anim = g.animations().next().expect("one animation");
         let moving = report.baked.bodies.iter().filter(|b| !b.fixed).count();
+        let scale = gltf::animation::Property::Scale;
         assert_eq!(
-            anim.channels().count(),
+            anim.channels()
+                .filter(|c| c.target().property() != scale)
+                .count(),
             2 * moving,
             "{name}: translation and rotation per moving body"
+        );
+        // A scale channel (shown or hidden) per shard, and per pane that broke.
+        let shown_or_hidden: usize = broken
+            .iter()
+            .map(|p| p.shards.len() + usize::from(p.break_time.is_some()))
+            .sum();
+        assert_eq!(
+            anim.channels()
+                .filter(|c| c.target().property() == scale)
+                .count(),
+            shown_or_hidden,
+            "{name}: scale channels"
         );
         // Nothing moves before the front reaches it.
         let b = &report.baked;
@@ -255,7 +272,7 @@ fn same_scene_and_seed_give_the_same_bytes() {
     );
 }
 
-const GOLDEN_WINDOW_DIGEST: u64 = 0xd9dd_e1d0_0d8d_168d;
+const GOLDEN_WINDOW_DIGEST: u64 = 0xb293_1927_255f_4b16;
 
 fn bake_cli(dir: &Path, args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_bake"))
@@ -496,6 +513,8 @@ fn a_gltf_mesh_becomes_a_rigid_body_with_its_own_mass() {
             roughness: 1.0,
             alpha_mode: glb::AlphaMode::Opaque,
             transmission: None,
+            ior: None,
+            volume: None,
             double_sided: false,
         }],
         nodes: vec![glb::Node {
@@ -505,6 +524,7 @@ fn a_gltf_mesh_becomes_a_rigid_body_with_its_own_mass() {
             rotation: [0.0, 0.0, 0.0, 1.0],
         }],
         animations: vec![],
+        visibility: vec![],
     };
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("box.glb"), doc.to_glb().unwrap()).unwrap();

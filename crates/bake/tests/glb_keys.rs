@@ -23,6 +23,10 @@ fn read_keys(bytes: &[u8]) -> (BTreeMap<usize, (Keys<3>, Keys<4>)>, f64) {
     let json: serde_json::Value = serde_json::from_slice(&bytes[20..20 + length]).unwrap();
     let mut out: BTreeMap<usize, (Keys<3>, Keys<4>)> = BTreeMap::new();
     for c in anim.channels() {
+        // Whether a node is shown (a pane whole until it breaks): `tests/whole_until_break.rs`.
+        if c.target().property() == gltf::animation::Property::Scale {
+            continue;
+        }
         assert_eq!(
             c.sampler().interpolation(),
             gltf::animation::Interpolation::Linear

@@ -68,8 +68,8 @@ pub(super) fn add_bodies(
     let tf = Instant::now();
     let mut fractured = fracture_panes(scene, charges, seed, &instances, threads);
     builder.out.fracture_s = tf.elapsed().as_secs_f64();
-    for (inst, pane) in instances.iter().zip(fractured.iter_mut()) {
-        builder.add(inst, pane.take())?;
+    for (index, (inst, pane)) in instances.iter().zip(fractured.iter_mut()).enumerate() {
+        builder.add(index, inst, pane.take())?;
     }
     Ok(builder.out)
 }
@@ -160,9 +160,14 @@ struct Builder<'a> {
 }
 
 impl Builder<'_> {
-    /// Adds one object: its shards when it is a pane that breaks (`fractured`: its fracture,
-    /// [`fracture_panes`]), else the whole object.
-    fn add(&mut self, inst: &Instance<'_>, fractured: Option<Fractured>) -> Result<(), BakeError> {
+    /// Adds one object, the `index`-th instance: its shards when it is a pane that breaks
+    /// (`fractured`: its fracture, [`fracture_panes`]), else the whole object.
+    fn add(
+        &mut self,
+        index: usize,
+        inst: &Instance<'_>,
+        fractured: Option<Fractured>,
+    ) -> Result<(), BakeError> {
         let scene = self.scene;
         let spec = inst.spec;
         let mesh = object_mesh(scene, spec)?;
@@ -188,14 +193,20 @@ impl Builder<'_> {
             })??;
             self.out.panes.push(report);
             if let Some(shards) = shards {
-                return self.add_shards(inst, shards);
+                return self.add_shards(index, inst, shards);
             }
         }
         self.add_whole(inst, &mesh, material, density)
     }
 
-    /// Adds the shards of a pane that broke, each a body with its own render mesh.
-    fn add_shards(&mut self, inst: &Instance<'_>, shards: Vec<ShardBody>) -> Result<(), BakeError> {
+    /// Adds the shards of a pane that broke (the `index`-th instance), each a body with its own
+    /// render mesh.
+    fn add_shards(
+        &mut self,
+        index: usize,
+        inst: &Instance<'_>,
+        shards: Vec<ShardBody>,
+    ) -> Result<(), BakeError> {
         let pane = self.pane_count;
         self.pane_count += 1;
         let out = &mut self.out;
@@ -234,9 +245,11 @@ impl Builder<'_> {
                 poses: Vec::new(),
                 mass: shard.mass.mass,
                 front_area: shard.front_area,
+                loading_started: None,
                 loading_finished: None,
                 speed_after_loading: 0.0,
                 world_index: Some(id),
+                pane: Some(index),
             });
         }
         Ok(())
@@ -288,9 +301,11 @@ impl Builder<'_> {
             poses: Vec::new(),
             mass: mass.mass,
             front_area: 0.0,
+            loading_started: None,
             loading_finished: None,
             speed_after_loading: 0.0,
             world_index: Some(id),
+            pane: None,
         });
         Ok(())
     }

@@ -5,7 +5,7 @@ use blast_core::body::Pose;
 use blast_core::mesh::Mesh;
 use glam::DVec3;
 
-use super::expand::{expand, material_of, object_mesh};
+use super::expand::{Instance, expand, material_of, object_mesh};
 use super::materials::{GROUND_MATERIAL, ground_material, materials};
 use super::{Baked, BakedBody};
 use crate::error::BakeError;
@@ -28,15 +28,12 @@ pub fn rest_document(scene: &LoadedScene) -> Result<Document, BakeError> {
     };
     let mut mesh_keys: Vec<String> = Vec::new();
     for inst in &expand(scene) {
-        let spec = inst.spec;
         let material = material_of(scene, inst)?;
-        let key = format!("{:?}|{material}", spec.shape);
+        let key = format!("{:?}|{material}", inst.spec.shape);
         let mesh = match mesh_keys.iter().position(|k| *k == key) {
             Some(i) => i,
             None => {
-                let closed = object_mesh(scene, spec)?;
-                doc.meshes
-                    .push(flat_render_mesh(&spec.name, &closed, material));
+                doc.meshes.push(whole_mesh(scene, inst)?);
                 mesh_keys.push(key);
                 doc.meshes.len() - 1
             }
@@ -44,6 +41,32 @@ pub fn rest_document(scene: &LoadedScene) -> Result<Document, BakeError> {
         doc.nodes.push(node(&inst.name, mesh, inst.pose));
     }
     Ok(doc)
+}
+
+/// The render mesh of object `inst` whole, in its material: as [`rest_document`] draws every
+/// object, and a bake's document a pane until it breaks.
+fn whole_mesh(scene: &LoadedScene, inst: &Instance<'_>) -> Result<glb::Mesh, BakeError> {
+    let material = material_of(scene, inst)?;
+    let closed = object_mesh(scene, inst.spec)?;
+    Ok(flat_render_mesh(&inst.spec.name, &closed, material))
+}
+
+/// A pane that broke into shards in a bake ([`Baked::broken_panes`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BrokenPane {
+    /// The pane's index among the scene's objects with arrays expanded: the index of its node
+    /// in [`rest_document`].
+    pub index: usize,
+    /// Its node name.
+    pub name: String,
+    /// Its shards: indices into [`Baked::bodies`], in order.
+    pub shards: Vec<usize>,
+    /// When the pane breaks, s: when the blast first strikes any of its shards, the earliest
+    /// [`BakedBody::loading_started`](super::BakedBody::loading_started) among them (the
+    /// world's first strike on any of their panels, by any charge). The shards are held in
+    /// place until then, so this is also the last moment the pane is whole. `None` when the
+    /// blast had not struck it by the end of the bake.
+    pub break_time: Option<f64>,
 }
 
 /// A node of `mesh` at `pose`.
@@ -114,11 +137,65 @@ fn track(node: usize, body: &BakedBody) -> glb::Track {
     }
 }
 
+/// A node's visibility keys ([`glb::Visibility::keys`]); `None` for a node shown throughout.
+type Keys = Option<Vec<(f32, bool)>>;
+
+/// The visibility keys, from `start` (s) on, of a pane that breaks at `break_time` (s; `None`
+/// never) and of its shards: the pane shown until then, the shards from then on.
+fn pane_and_shard_keys(start: f32, break_time: Option<f64>) -> (Keys, Keys) {
+    match break_time.map(|t| t as f32) {
+        None => (None, Some(vec![(start, false)])),
+        Some(t) if t <= start => (Some(vec![(start, false)]), None),
+        Some(t) => (
+            Some(vec![(start, true), (t, false)]),
+            Some(vec![(start, false), (t, true)]),
+        ),
+    }
+}
+
 impl Baked {
+    /// The panes that broke into shards, in scene order, with their shards and when each broke.
+    pub fn broken_panes(&self) -> Vec<BrokenPane> {
+        let instances = expand(&self.scene);
+        let mut out: Vec<BrokenPane> = Vec::new();
+        for (i, b) in self.bodies.iter().enumerate() {
+            let Some(index) = b.pane else {
+                continue;
+            };
+            let at = match out.iter().position(|p| p.index == index) {
+                Some(at) => at,
+                None => {
+                    out.push(BrokenPane {
+                        index,
+                        name: instances
+                            .get(index)
+                            .map_or_else(String::new, |inst| inst.name.clone()),
+                        shards: Vec::new(),
+                        break_time: None,
+                    });
+                    out.len() - 1
+                }
+            };
+            let pane = &mut out[at];
+            pane.shards.push(i);
+            if let Some(t) = b.loading_started {
+                pane.break_time = Some(pane.break_time.map_or(t, |s: f64| s.min(t)));
+            }
+        }
+        out.sort_by_key(|p| p.index);
+        out
+    }
+
     /// The glTF document: one node per body, one animation, and a floor where the scene has
     /// a ground that the bodies land on (see [`Self::floor`]). A body's track ends at its last
     /// move: a body at rest (asleep in the contact simulation) emits no further keyframes, so
     /// idle time does not grow the file.
+    ///
+    /// Each pane that broke is also one node of the whole pane (after the bodies' nodes, named
+    /// as the pane and drawn as [`rest_document`] draws it), shown until its
+    /// [`BrokenPane::break_time`]; its shards are hidden until then and shown from then on
+    /// ([`glb::Visibility`]). A pane the blast never struck during the bake stays whole, its
+    /// shards hidden throughout.
     pub fn to_document(&self) -> Document {
         let mut nodes: Vec<glb::Node> = self
             .bodies
@@ -140,6 +217,34 @@ impl Baked {
             .collect();
         let mut meshes = self.meshes.clone();
         let mut materials = self.materials.clone();
+        let mut visibility = Vec::new();
+        let start = self.times.first().map_or(0.0, |&t| t as f32);
+        let instances = expand(&self.scene);
+        for pane in self.broken_panes() {
+            // The pane's whole mesh: as the bake made its shards from it, it cannot fail; if it
+            // did, the shards would show from the start.
+            let Some(inst) = instances.get(pane.index) else {
+                continue;
+            };
+            let Ok(mesh) = whole_mesh(&self.scene, inst) else {
+                continue;
+            };
+            meshes.push(mesh);
+            nodes.push(node(&inst.name, meshes.len() - 1, inst.pose));
+            let (whole, shards) = pane_and_shard_keys(start, pane.break_time);
+            if let Some(keys) = whole {
+                visibility.push(glb::Visibility {
+                    node: nodes.len() - 1,
+                    keys,
+                });
+            }
+            if let Some(keys) = shards {
+                visibility.extend(pane.shards.iter().map(|&node| glb::Visibility {
+                    node,
+                    keys: keys.clone(),
+                }));
+            }
+        }
         if let Some(ground) = self.floor() {
             debug_assert_eq!(materials.len(), GROUND_MATERIAL);
             materials.push(ground_material());
@@ -161,6 +266,7 @@ impl Baked {
             materials,
             nodes,
             animations,
+            visibility,
         }
     }
 
@@ -248,9 +354,11 @@ pub(super) mod tests {
             poses,
             mass: 1.0,
             front_area: 0.0,
+            loading_started: None,
             loading_finished: None,
             speed_after_loading: 0.0,
             world_index: None,
+            pane: None,
         }
     }
 
@@ -290,6 +398,26 @@ pub(super) mod tests {
             timings: Timings::default(),
             contacts: None,
         }
+    }
+
+    #[test]
+    fn a_pane_shows_until_it_breaks_and_its_shards_from_then() {
+        let shown = |t: f32| Some(vec![(0.0, true), (t, false)]);
+        let hidden = |t: f32| Some(vec![(0.0, false), (t, true)]);
+        assert_eq!(
+            pane_and_shard_keys(0.0, Some(0.25)),
+            (shown(0.25), hidden(0.25))
+        );
+        // Never struck: whole throughout, the shards hidden.
+        assert_eq!(
+            pane_and_shard_keys(0.0, None),
+            (None, Some(vec![(0.0, false)]))
+        );
+        // Struck at the very start: the shards throughout.
+        assert_eq!(
+            pane_and_shard_keys(0.0, Some(0.0)),
+            (Some(vec![(0.0, false)]), None)
+        );
     }
 
     #[test]

@@ -1,16 +1,42 @@
 //! The materials the bake knows: their densities, and their looks in the glTF.
 
-use crate::glb::{AlphaMode, Material};
+use crate::glb::{AlphaMode, Material, Volume};
 
 /// The materials the bake knows: name, density (kg/m³), linear RGBA colour, roughness.
 pub(super) const MATERIALS: &[(&str, f64, [f32; 4], f32)] = &[
-    ("glass", 2500.0, [0.85, 0.93, 0.95, 0.25], 0.05),
+    ("glass", 2500.0, [0.85, 0.93, 0.95, 1.0], 0.05),
     ("brick", 1900.0, [0.55, 0.22, 0.14, 1.0], 0.9),
     ("concrete", 2400.0, [0.6, 0.6, 0.58, 1.0], 0.95),
     ("frame", 600.0, [0.45, 0.3, 0.18, 1.0], 0.7),
     ("wood", 600.0, [0.5, 0.35, 0.2, 1.0], 0.7),
     ("steel", 7850.0, [0.6, 0.62, 0.65, 1.0], 0.35),
 ];
+
+/// Index of refraction of soda-lime (window) glass, written as `KHR_materials_ior`.
+pub const GLASS_IOR: f32 = 1.52;
+
+/// The glass as a solid (`KHR_materials_volume`): 6 mm thick, as the panes of the built-in
+/// scenes (one material serves every pane, so one thickness), faintly green as soda-lime glass
+/// is from the iron in it: white light comes out this green after 0.5 m (clear float glass
+/// edge-on), so a pane seen head on is all but clear.
+pub const GLASS_VOLUME: Volume = Volume {
+    thickness: 0.006,
+    attenuation_distance: 0.5,
+    attenuation_color: [0.8, 0.93, 0.85],
+};
+
+/// The shards' broken edges as a solid: light entering an edge crosses the shard, some 5 cm,
+/// and comes out green (glass seen edge-on), tinted this much after 5 cm.
+pub const INTERIOR_VOLUME: Volume = Volume {
+    thickness: 0.05,
+    attenuation_distance: 0.05,
+    attenuation_color: [0.45, 0.75, 0.55],
+};
+
+/// How much light the broken edges let through (`KHR_materials_transmission`): a fifth. A
+/// fracture surface is rough (hackle and mist), so most light is scattered back from it: the
+/// edges of a broken pane show pale green.
+pub const INTERIOR_TRANSMISSION: f32 = 0.2;
 
 /// Index of the shard-side ("interior") material in [`Baked::materials`](super::Baked::materials).
 pub(super) const INTERIOR: usize = MATERIALS.len();
@@ -45,6 +71,13 @@ pub fn material(name: &str) -> Option<Material> {
 
 /// Every material the bake writes, in the order of [`Baked::materials`](super::Baked::materials):
 /// [`MATERIALS`], then the shards' broken edges at [`INTERIOR`].
+///
+/// Glass is written as Khronos recommends for transmission: opaque (`alphaMode` `OPAQUE`, base
+/// colour alpha 1) with `KHR_materials_transmission` 1, `KHR_materials_volume`
+/// ([`GLASS_VOLUME`]) and `KHR_materials_ior` ([`GLASS_IOR`]). A viewer with the extensions
+/// draws clear, refracting glass tinted by the base colour and the volume; one without them
+/// draws an opaque pale blue-green solid (the base colour). The broken edges are the same glass
+/// letting [`INTERIOR_TRANSMISSION`] through, in a stronger green.
 pub(super) fn materials() -> Vec<Material> {
     let mut out: Vec<Material> = MATERIALS
         .iter()
@@ -55,23 +88,23 @@ pub(super) fn materials() -> Vec<Material> {
                 base_color: color,
                 metallic: if name == "steel" { 1.0 } else { 0.0 },
                 roughness,
-                alpha_mode: if glass {
-                    AlphaMode::Blend
-                } else {
-                    AlphaMode::Opaque
-                },
+                alpha_mode: AlphaMode::Opaque,
                 transmission: glass.then_some(1.0),
+                ior: glass.then_some(GLASS_IOR),
+                volume: glass.then_some(GLASS_VOLUME),
                 double_sided: glass,
             }
         })
         .collect();
     out.push(Material {
         name: "glass-interior".into(),
-        base_color: [0.55, 0.75, 0.7, 0.85],
+        base_color: [0.55, 0.75, 0.7, 1.0],
         metallic: 0.0,
         roughness: 0.3,
-        alpha_mode: AlphaMode::Blend,
-        transmission: None,
+        alpha_mode: AlphaMode::Opaque,
+        transmission: Some(INTERIOR_TRANSMISSION),
+        ior: Some(GLASS_IOR),
+        volume: Some(INTERIOR_VOLUME),
         double_sided: false,
     });
     out
@@ -87,6 +120,8 @@ pub(super) fn ground_material() -> Material {
         roughness: 0.95,
         alpha_mode: AlphaMode::Opaque,
         transmission: None,
+        ior: None,
+        volume: None,
         double_sided: false,
     }
 }
@@ -130,7 +165,26 @@ mod tests {
     fn glass_is_transmissive_and_steel_metallic() {
         let glass = material("glass").unwrap();
         assert_eq!(glass.transmission, Some(1.0));
-        assert_eq!(glass.alpha_mode, AlphaMode::Blend);
+        // Opaque for viewers without the extensions: alpha 1, not blended.
+        assert_eq!(glass.alpha_mode, AlphaMode::Opaque);
+        assert_eq!(glass.base_color[3], 1.0);
+        // Soda-lime glass: n = 1.52; the panes of the built-in scenes are 6 mm thick.
+        assert_eq!(glass.ior, Some(1.52));
+        let volume = glass.volume.unwrap();
+        assert_eq!(volume.thickness, 0.006);
+        // Faintly green: green passes best, and a 6 mm pane keeps over 99 % of every colour
+        // (Beer's law: colour^(thickness / distance)).
+        let [r, g, b] = volume.attenuation_color;
+        assert!(g > r && g > b, "{:?}", volume.attenuation_color);
+        let kept = r.powf(volume.thickness / volume.attenuation_distance);
+        assert!(kept > 0.99, "{kept}");
+        // The broken edges: greener, a shorter attenuation distance.
+        let edge = material("glass-interior").unwrap();
+        assert_eq!(edge.alpha_mode, AlphaMode::Opaque);
+        assert_eq!(edge.ior, Some(1.52));
+        let ev = edge.volume.unwrap();
+        assert!(ev.attenuation_distance < volume.attenuation_distance);
+        assert!(ev.attenuation_color[0] < r);
         assert!(glass.double_sided);
         let steel = material("steel").unwrap();
         assert_eq!(steel.metallic, 1.0);

@@ -47,7 +47,7 @@ mod expand;
 mod materials;
 mod simulate;
 
-pub use document::{flat_render_mesh, rest_document};
+pub use document::{BrokenPane, flat_render_mesh, rest_document};
 pub use expand::{MAX_CHARGES, charge};
 pub use materials::material;
 pub use simulate::{LOADING_CONTACT_DT, Phase, Progress, simulate, simulate_with};
@@ -83,12 +83,19 @@ pub struct BakedBody {
     pub mass: f64,
     /// Area of the largest face (a shard's front), m².
     pub front_area: f64,
+    /// When the blast first struck the body (the first strike on any of its panels, by any
+    /// charge), s, as the world records it (`None` if never struck during the bake). A pane
+    /// breaks at the earliest of its shards' (see [`BrokenPane::break_time`]).
+    pub loading_started: Option<f64>,
     /// Time the body finished loading, s (`None` if never loaded).
     pub loading_finished: Option<f64>,
     /// Speed when loading finished (or at the end), m/s.
     pub speed_after_loading: f64,
     /// Index of the body in [`Baked::world`] (`None` for fixed objects).
     pub world_index: Option<usize>,
+    /// For a shard: the index of the pane it broke from among the scene's objects with arrays
+    /// expanded, which is the index of the whole pane's node in [`rest_document`].
+    pub pane: Option<usize>,
 }
 
 /// Seconds spent in each phase.

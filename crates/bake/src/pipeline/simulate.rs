@@ -3,6 +3,7 @@
 
 use std::time::Instant;
 
+use blast_core::loading::LoadingStatus;
 use blast_core::sim::{SimParams, World};
 use glam::DVec3;
 
@@ -227,6 +228,7 @@ fn run_ballistic(
                 world.body(id).map_or(0.0, |r| r.linear_velocity().length())
             });
         }
+        note_started(world, bodies);
         for b in bodies.iter_mut() {
             let pose = b
                 .world_index
@@ -258,6 +260,22 @@ fn run_ballistic(
         });
     }
     Ok(())
+}
+
+/// Records when the blast first struck each body that it has struck by now and that has no
+/// [`BakedBody::loading_started`] yet: the first strike on any of its panels, by any charge, as
+/// the world's loading status gives it (between steps, at the front's arrival).
+fn note_started(world: &World, bodies: &mut [BakedBody]) {
+    for b in bodies.iter_mut().filter(|b| b.loading_started.is_none()) {
+        b.loading_started = b
+            .world_index
+            .and_then(|id| world.loading_status(id).ok())
+            .and_then(|status| match status {
+                LoadingStatus::Waiting => None,
+                LoadingStatus::Loading { since } => Some(since),
+                LoadingStatus::Finished { since, .. } => since,
+            });
+    }
 }
 
 /// Records when each body that has just finished loading did, and its speed then
@@ -349,6 +367,7 @@ fn run_contacts(
                 });
             }
         }
+        note_started(world, bodies);
         for (i, b) in bodies.iter_mut().enumerate() {
             let pose = match b.world_index {
                 Some(id) if in_world => world.body(id).map(|r| r.pose()).unwrap_or_default(),
@@ -461,9 +480,11 @@ mod tests {
             poses: Vec::new(),
             mass: 19.2,
             front_area: 0.0,
+            loading_started: None,
             loading_finished: None,
             speed_after_loading: 0.0,
             world_index: Some(id),
+            pane: None,
         }];
         let times = sample_times(0.5, 30.0);
         let mut calls = Vec::new();

@@ -20,8 +20,10 @@ pub fn scene_document(scene: &LoadedScene) -> Result<Document, String> {
     bake::pipeline::rest_document(scene).map_err(|e| e.to_string())
 }
 
-/// Reads a `.glb`/`.gltf` file with its first animation (translation and rotation channels)
-/// into a document, for playing back a baked file. Node transforms are flattened to the root;
+/// Reads a `.glb`/`.gltf` file with its first animation (translation and rotation channels, and
+/// scale channels as whether the node is shown: hidden where its scale is 0, stepping from key
+/// to key, as the bake writes a pane whole until it breaks) into a document, for playing back a
+/// baked file. Node transforms are flattened to the root;
 /// a mesh without normals gets its triangles' own. The channels, each with key times of its
 /// own, are interpolated as glTF has it (linearly, rotations by slerp) at one set of times for
 /// all: every key time, and the samples in between where the file gives their interval (see
@@ -50,7 +52,13 @@ pub fn read_animated_gltf(path: &Path) -> Result<Document, String> {
             } else {
                 AlphaMode::Opaque
             },
-            transmission: None,
+            transmission: m.transmission().map(|t| t.transmission_factor()),
+            ior: m.ior(),
+            volume: m.volume().map(|v| glb::Volume {
+                thickness: v.thickness_factor(),
+                attenuation_distance: v.attenuation_distance(),
+                attenuation_color: v.attenuation_color(),
+            }),
             double_sided: m.double_sided(),
         });
     }
@@ -140,6 +148,7 @@ pub fn read_animated_gltf(path: &Path) -> Result<Document, String> {
     }
     if let Some(anim) = gdoc.animations().next() {
         let mut channels: BTreeMap<usize, NodeChannels> = BTreeMap::new();
+        let mut shown: BTreeMap<usize, Vec<(f32, bool)>> = BTreeMap::new();
         for ch in anim.channels() {
             let Some(node) = node_of.get(ch.target().node().index()).copied().flatten() else {
                 continue;
@@ -150,17 +159,39 @@ pub fn read_animated_gltf(path: &Path) -> Result<Document, String> {
             };
             let times: Vec<f32> = times.collect();
             let interpolation = ch.sampler().interpolation();
-            let entry = channels.entry(node).or_default();
             match reader.read_outputs() {
                 Some(ReadOutputs::Translations(t)) => {
-                    entry.0 = Channel::new(times, t.collect(), interpolation);
+                    channels.entry(node).or_default().0 =
+                        Channel::new(times, t.collect(), interpolation);
                 }
                 Some(ReadOutputs::Rotations(r)) => {
-                    entry.1 = Channel::new(times, r.into_f32().collect(), interpolation);
+                    channels.entry(node).or_default().1 =
+                        Channel::new(times, r.into_f32().collect(), interpolation);
+                }
+                Some(ReadOutputs::Scales(v)) => {
+                    let values: Vec<[f32; 3]> = v.collect();
+                    if let Some(c) = Channel::new(times, values, interpolation) {
+                        let keys = c.times.iter().zip(&c.values);
+                        shown.insert(node, keys.map(|(&t, s)| (t, s != &[0.0; 3])).collect());
+                    }
                 }
                 _ => {}
             }
         }
+        // Keys in order (a file's own may not be); a node hidden and shown again at one time
+        // keeps the last.
+        doc.visibility = shown
+            .into_iter()
+            .map(|(node, mut keys)| {
+                keys.retain(|k| k.0.is_finite());
+                keys.sort_by(|a, b| a.0.total_cmp(&b.0));
+                keys.reverse();
+                keys.dedup_by(|a, b| a.0 == b.0);
+                keys.reverse();
+                glb::Visibility { node, keys }
+            })
+            .filter(|v| !v.keys.is_empty())
+            .collect();
         let keys = channels.values().flat_map(|(t, r)| {
             [
                 t.as_ref().map_or(&[][..], |c| &c.times[..]),
@@ -372,6 +403,54 @@ mod tests {
             back.animations[0].tracks[0].translations[2],
             [2.0, 0.0, 0.0]
         );
+    }
+
+    /// A pane whole until 0.25 s and its shard after, as the bake writes them (scale channels
+    /// with STEP interpolation), and the glass material's extensions: read back as written.
+    #[test]
+    fn shown_and_hidden_nodes_and_the_glass_read_back() {
+        let mut doc = scene_document(&LoadedScene::open("window").unwrap()).unwrap();
+        let pane = doc.nodes.iter().position(|n| n.name == "pane").unwrap();
+        let mut shard = doc.nodes[pane].clone();
+        shard.name = "pane-shard-0".into();
+        doc.nodes = vec![doc.nodes[pane].clone(), shard];
+        doc.animations.push(glb::Animation {
+            name: "a".into(),
+            times: vec![0.0, 0.5, 1.0],
+            tracks: vec![glb::Track {
+                node: 1,
+                translations: vec![[0.0; 3], [0.0, 0.0, -1.0], [0.0, 0.0, -2.0]],
+                rotations: vec![[0.0, 0.0, 0.0, 1.0]; 3],
+            }],
+        });
+        doc.visibility = vec![
+            glb::Visibility {
+                node: 0,
+                keys: vec![(0.0, true), (0.25, false)],
+            },
+            glb::Visibility {
+                node: 1,
+                keys: vec![(0.0, false), (0.25, true)],
+            },
+        ];
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.glb");
+        std::fs::write(&path, doc.to_glb().unwrap()).unwrap();
+        let back = read_animated_gltf(&path).unwrap();
+        let keys = |name: &str| {
+            let node = back.nodes.iter().position(|n| n.name == name).unwrap();
+            back.visibility
+                .iter()
+                .find(|v| v.node == node)
+                .map(|v| v.keys.clone())
+        };
+        assert_eq!(keys("pane"), Some(vec![(0.0, true), (0.25, false)]));
+        assert_eq!(keys("pane-shard-0"), Some(vec![(0.0, false), (0.25, true)]));
+        // The scale-only node gets no motion track.
+        let pane = back.nodes.iter().position(|n| n.name == "pane").unwrap();
+        assert!(back.animations[0].tracks.iter().all(|t| t.node != pane));
+        let glass = back.materials.iter().find(|m| m.name == "glass").unwrap();
+        assert_eq!(Some(glass), bake::pipeline::material("glass").as_ref());
     }
 
     /// The bake writes keys only where the motion needs them, rotations as 16-bit integers and

@@ -19,8 +19,10 @@
 //!
 //! - node poses and materials live in two `Rgba32Float` textures read with `textureLoad` in the
 //!   vertex stage (GL and WebGL2 have no storage buffers there): a node is three texels (a
-//!   [`NodeGpu`]), [`NODES_PER_ROW`] nodes a row; a material is two texels. One instanced draw
-//!   per pipeline still covers thousands of shards;
+//!   [`NodeGpu`]: translation and scale, rotation, tint), [`NODES_PER_ROW`] nodes a row; a
+//!   material is two texels. One instanced draw per pipeline still covers thousands of shards,
+//!   and a node hidden at the time (scale 0: a pane once broken, its shards before) draws
+//!   nothing;
 //! - textures have no extra view formats (GL has none): the blit into egui's framebuffer encodes
 //!   sRGB in the shader when that framebuffer is not sRGB;
 //! - every wgpu call that could fail on a small adapter runs inside an error scope

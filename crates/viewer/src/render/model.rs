@@ -40,12 +40,27 @@ pub struct RenderMaterial {
     pub shading: Shading,
 }
 
+/// How much of a glass surface's own colour covers what lies behind it in the renderer (the
+/// rest shows through), for a transmission factor of 1: a quarter. The renderer has no
+/// transmission pass: it blends glass over the scene behind with this coverage.
+pub const GLASS_COVERAGE: f32 = 0.25;
+
 impl RenderMaterial {
+    /// The renderer's material for `m`. Glass is a material with a transmission (the bake's,
+    /// `KHR_materials_transmission`) or one blended with an alpha under 0.9 (other files'
+    /// glass). Its coverage, the colour's alpha here: the base colour's alpha where it is under 1
+    /// (blended glass, or an author's choice); else `1 − (1 − GLASS_COVERAGE) × transmission`:
+    /// a quarter for the bake's glass (transmission 1), 0.85 for its broken edges (0.2).
     fn from_glb(m: &glb::Material) -> Self {
-        let glass = m.transmission.is_some_and(|t| t > 0.0)
-            || (m.alpha_mode == glb::AlphaMode::Blend && m.base_color[3] < 0.9);
+        let transmission = m.transmission.unwrap_or(0.0).clamp(0.0, 1.0);
+        let alpha = m.base_color[3];
+        let glass = transmission > 0.0 || (m.alpha_mode == glb::AlphaMode::Blend && alpha < 0.9);
+        let mut color = m.base_color;
+        if glass && alpha >= 1.0 {
+            color[3] = 1.0 - (1.0 - GLASS_COVERAGE) * transmission;
+        }
         Self {
-            color: m.base_color,
+            color,
             roughness: m.roughness.clamp(0.02, 1.0),
             shading: if glass {
                 Shading::Glass
@@ -74,7 +89,8 @@ pub struct GpuVertex {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct NodeGpu {
-    /// Translation, m (w unused, 1).
+    /// Translation, m; w: the node's scale, 1 drawn, 0 hidden (not drawn at all, its
+    /// outlines neither).
     pub translation: [f32; 4],
     /// Rotation quaternion `[x, y, z, w]`.
     pub rotation: [f32; 4],
@@ -119,6 +135,9 @@ pub struct ModelNode {
     pub radius: f32,
     /// Whether it is a glass node (for picking and statistics).
     pub glass: bool,
+    /// When it is shown: from each key time (s) on, shown or not, as the document's
+    /// [`glb::Visibility`] of the node; empty: always.
+    pub visibility: Vec<(f32, bool)>,
 }
 
 /// Everything the renderer draws, in CPU memory.
@@ -209,6 +228,20 @@ impl SceneModel {
                 }
             }
         }
+        // A node's visibility, where the document has one that the writer would take (a first
+        // animation to go into, times in order); the first of several for a node.
+        let mut visibility_of: Vec<Vec<(f32, bool)>> = vec![Vec::new(); doc.nodes.len()];
+        if animation.is_some() {
+            for v in &doc.visibility {
+                let ordered = v.keys.windows(2).all(|w| w[1].0 > w[0].0);
+                if let Some(slot) = visibility_of.get_mut(v.node)
+                    && slot.is_empty()
+                    && ordered
+                {
+                    slot.clone_from(&v.keys);
+                }
+            }
+        }
         for (i, n) in doc.nodes.iter().enumerate() {
             let mesh = n.mesh.and_then(|m| doc.meshes.get(m));
             let (center, radius) = mesh.map_or((Vec3::ZERO, 0.0), bounding_sphere);
@@ -227,6 +260,7 @@ impl SceneModel {
                 local_center: center,
                 radius,
                 glass,
+                visibility: std::mem::take(&mut visibility_of[i]),
             });
         }
         // Single-use meshes: merged, one draw per pass. Shared meshes: one instanced draw each.
@@ -308,13 +342,26 @@ impl SceneModel {
         (tr[k].lerp(tr[k + 1], f), rot[k].slerp(rot[k + 1], f))
     }
 
-    /// Poses every node at time `t` (s) into `out` (cleared first); `selected` is tinted.
+    /// Whether node `i` is shown at time `t` (s): as at its last visibility key at or before
+    /// `t` (at its first before that); always, without any.
+    pub fn node_shown(&self, i: usize, t: f32) -> bool {
+        let keys = &self.nodes[i].visibility;
+        let k = keys.partition_point(|&(s, _)| s <= t);
+        keys.get(k.saturating_sub(1))
+            .is_none_or(|&(_, shown)| shown)
+    }
+
+    /// Poses every node at time `t` (s) into `out` (cleared first); `selected` is tinted. A
+    /// node hidden at `t` ([`Self::node_shown`]) gets scale 0: it is not drawn.
     pub fn pose_at(&self, t: f32, selected: Option<usize>, out: &mut Vec<NodeGpu>) {
         out.clear();
         out.reserve(self.nodes.len());
         for i in 0..self.nodes.len() {
             let (p, q) = self.node_pose(i, t);
             let mut g = NodeGpu::new(p, q);
+            if !self.node_shown(i, t) {
+                g.translation[3] = 0.0;
+            }
             if selected == Some(i) {
                 g.tint = [1.6, 1.2, 0.5, 2.0];
             }
@@ -334,7 +381,7 @@ impl SceneModel {
         }
         let mut axes: [Vec<f32>; 3] = Default::default();
         for &t in times {
-            for &i in &moving {
+            for &i in moving.iter().filter(|&&i| self.node_shown(i, t)) {
                 let c = self.node_sphere(i, t).0;
                 for (k, axis) in axes.iter_mut().enumerate() {
                     axis.push(c[k]);
@@ -344,6 +391,9 @@ impl SceneModel {
         for (k, axis) in axes.iter_mut().enumerate() {
             axis.sort_by(f32::total_cmp);
             let n = axis.len();
+            if n == 0 {
+                continue;
+            }
             lo[k] = lo[k].min(axis[n * 5 / 100]);
             hi[k] = hi[k].max(axis[(n * 95 / 100).min(n - 1)]);
         }
@@ -356,12 +406,13 @@ impl SceneModel {
         (p + q * self.nodes[i].local_center, self.nodes[i].radius)
     }
 
-    /// The document node whose bounding sphere a ray from `origin` along unit `dir` hits first.
+    /// The document node shown at `t` whose bounding sphere a ray from `origin` along unit
+    /// `dir` hits first.
     pub fn pick(&self, origin: Vec3, dir: Vec3, t: f32) -> Option<usize> {
         let mut best: Option<(f32, usize)> = None;
         for i in 0..self.document_nodes {
             let (c, r) = self.node_sphere(i, t);
-            if r <= 0.0 {
+            if r <= 0.0 || !self.node_shown(i, t) {
                 continue;
             }
             let oc = c - origin;
@@ -573,6 +624,7 @@ impl Builder {
             local_center: Vec3::ZERO,
             radius,
             glass: false,
+            visibility: Vec::new(),
         });
         (self.nodes.len() - 1) as u32
     }
@@ -695,6 +747,8 @@ mod tests {
             roughness: 0.5,
             alpha_mode: glb::AlphaMode::Opaque,
             transmission,
+            ior: None,
+            volume: None,
             double_sided: false,
         }
     }
@@ -715,6 +769,7 @@ mod tests {
             materials: vec![material(None), material(Some(1.0))],
             nodes: vec![node(0, 0.0), node(1, 1.0), node(2, 2.0), node(2, 3.0)],
             animations: vec![],
+            visibility: vec![],
         };
         let m = SceneModel::from_document(&doc, &Extras::default());
         assert_eq!(
@@ -762,6 +817,7 @@ mod tests {
                     rotations: vec![[0.0, 0.0, 0.0, 1.0]; 2],
                 }],
             }],
+            visibility: vec![],
         };
         let m = SceneModel::from_document(
             &doc,
@@ -807,11 +863,86 @@ mod tests {
                     },
                 ],
             }],
+            visibility: vec![],
         };
         let m = SceneModel::from_document(&doc, &Extras::default());
         assert_eq!(m.node_pose(0, 0.5).0, Vec3::new(1.0, 0.0, 0.0));
         assert_eq!(m.node_pose(0, 2.5).0, Vec3::new(2.0, 0.0, 0.0));
         assert_eq!(m.node_pose(0, 9.0).0, Vec3::new(2.0, 0.0, 0.0));
         assert_eq!(m.duration(), 3.0);
+    }
+
+    /// A pane whole until it breaks at 0.25 s, its shard after: each drawn (scale 1) only while
+    /// it is shown, and picked only then; a node without a visibility always.
+    #[test]
+    fn hidden_nodes_get_scale_zero() {
+        let doc = glb::Document {
+            meshes: vec![cube(0)],
+            materials: vec![material(None)],
+            nodes: vec![node(0, 0.0), node(0, 0.0), node(0, 3.0)],
+            animations: vec![glb::Animation {
+                name: "a".into(),
+                times: vec![0.0, 0.5, 1.0],
+                tracks: vec![],
+            }],
+            visibility: vec![
+                glb::Visibility {
+                    node: 0,
+                    keys: vec![(0.0, true), (0.25, false)],
+                },
+                glb::Visibility {
+                    node: 1,
+                    keys: vec![(0.0, false), (0.25, true)],
+                },
+            ],
+        };
+        let m = SceneModel::from_document(&doc, &Extras::default());
+        let mut nodes = Vec::new();
+        let scales = |t: f32, nodes: &mut Vec<NodeGpu>| {
+            m.pose_at(t, None, nodes);
+            nodes.iter().map(|n| n.translation[3]).collect::<Vec<f32>>()
+        };
+        assert_eq!(scales(0.0, &mut nodes), [1.0, 0.0, 1.0]);
+        assert_eq!(scales(0.2, &mut nodes), [1.0, 0.0, 1.0]);
+        // From the key time on (glTF's STEP): the shard, not the pane.
+        assert_eq!(scales(0.25, &mut nodes), [0.0, 1.0, 1.0]);
+        assert_eq!(scales(0.9, &mut nodes), [0.0, 1.0, 1.0]);
+        // Before the first key, as at it.
+        assert_eq!(scales(-1.0, &mut nodes), [1.0, 0.0, 1.0]);
+        // The pose is the node's either way.
+        assert_eq!(nodes[1].translation[..3], [0.0; 3]);
+        // Picking finds the node shown at the time, in the same place.
+        let ray = (Vec3::new(0.0, 0.0, 5.0), Vec3::NEG_Z);
+        assert_eq!(m.pick(ray.0, ray.1, 0.1), Some(0));
+        assert_eq!(m.pick(ray.0, ray.1, 0.5), Some(1));
+        // Without an animation to go into, a visibility is ignored (the writer refuses it).
+        let mut still = doc.clone();
+        still.animations.clear();
+        let m = SceneModel::from_document(&still, &Extras::default());
+        m.pose_at(0.0, None, &mut nodes);
+        assert!(nodes.iter().all(|n| n.translation[3] == 1.0));
+    }
+
+    /// The bake's glass (opaque, transmission 1) and broken edges (transmission 0.2) are drawn
+    /// as glass with a quarter and 0.85 coverage; blended glass of other files with its alpha.
+    #[test]
+    fn glass_coverage_comes_from_the_transmission() {
+        let coverage = |name: &str| {
+            let m = bake::pipeline::material(name).unwrap();
+            let r = RenderMaterial::from_glb(&m);
+            assert_eq!(r.shading, Shading::Glass, "{name}");
+            r.color[3]
+        };
+        assert_eq!(coverage("glass"), GLASS_COVERAGE);
+        assert!((coverage("glass-interior") - 0.85).abs() < 1e-6);
+        let blended = glb::Material {
+            alpha_mode: glb::AlphaMode::Blend,
+            base_color: [0.8, 0.9, 1.0, 0.3],
+            ..material(None)
+        };
+        let r = RenderMaterial::from_glb(&blended);
+        assert_eq!((r.shading, r.color[3]), (Shading::Glass, 0.3));
+        let brick = RenderMaterial::from_glb(&bake::pipeline::material("brick").unwrap());
+        assert_eq!((brick.shading, brick.color[3]), (Shading::Opaque, 1.0));
     }
 }

@@ -13,7 +13,8 @@ struct Globals {
     light_dir: vec4<f32>,
 };
 
-// A node is three texels: translation (w unused), rotation quaternion, tint (rgb multiplies the
+// A node is three texels: translation (w: the node's scale, 1 drawn, 0 hidden), rotation
+// quaternion, tint (rgb multiplies the
 // material colour; w > 1 marks the selection, a rim glow). NODES_PER_ROW in render/mod.rs.
 const NODES_PER_ROW: u32 = 512u;
 // A material is two texels: colour (linear RGBA), params (x: roughness; y: shading, 0 opaque,
@@ -63,9 +64,15 @@ fn vs_main(in: VertexIn) -> VertexOut {
     let node = in.node_base + in.local_node;
     let translation = node_texel(node, 0u);
     let rotation = node_texel(node, 1u);
-    let world = rotate(rotation, in.position) + translation.xyz;
+    let scale = translation.w;
+    let world = rotate(rotation, in.position * scale) + translation.xyz;
     var out: VertexOut;
     out.clip = globals.view_proj * vec4<f32>(world, 1.0);
+    if (scale <= 0.0) {
+        // Hidden: every vertex outside the view volume, so that neither its triangles nor its
+        // outline's lines (both shrunk to a point by the scale) draw a pixel.
+        out.clip = vec4<f32>(2.0, 2.0, 2.0, 1.0);
+    }
     out.world = world;
     out.normal = rotate(rotation, in.normal);
     out.color = material_texel(in.material, 0u);
