@@ -147,7 +147,8 @@ pub struct Material {
     pub transmission: Option<f32>,
     /// `KHR_materials_ior`: index of refraction, 1 or more, if any (glTF's default is 1.5).
     pub ior: Option<f32>,
-    /// `KHR_materials_volume`, if any: only with a [`Self::transmission`].
+    /// `KHR_materials_volume`, if any: only with a [`Self::transmission`], and on a closed mesh
+    /// of a material that is not [`Self::double_sided`].
     pub volume: Option<Volume>,
     /// Whether back faces are drawn.
     pub double_sided: bool,
@@ -1143,8 +1144,10 @@ fn material_problem(m: &Material) -> Option<String> {
         ));
     }
     if let Some(v) = m.volume {
-        if m.transmission.is_none() {
-            return Some("a volume needs a transmission".into());
+        if m.transmission.is_none() || m.double_sided {
+            return Some(
+                "a volume needs a transmission and a material that is not double-sided".into(),
+            );
         }
         let ok = v.thickness.is_finite()
             && v.thickness >= 0.0
@@ -1417,6 +1420,7 @@ mod tests {
     fn material_extensions_are_written_and_bad_values_refused() {
         let mut d = doc();
         d.materials[0].ior = Some(1.52);
+        d.materials[0].double_sided = false;
         d.materials[0].volume = Some(Volume {
             thickness: 0.006,
             attenuation_distance: 0.5,
@@ -1451,6 +1455,7 @@ mod tests {
         assert!(bad(&|m| m.transmission = Some(1.5)));
         assert!(bad(&|m| m.base_color[0] = f32::INFINITY));
         assert!(bad(&|m| m.transmission = None));
+        assert!(bad(&|m| m.double_sided = true));
         assert!(bad(
             &|m| m.volume.as_mut().unwrap().attenuation_distance = 0.0
         ));

@@ -92,7 +92,9 @@ pub(super) fn materials() -> Vec<Material> {
                 transmission: glass.then_some(1.0),
                 ior: glass.then_some(GLASS_IOR),
                 volume: glass.then_some(GLASS_VOLUME),
-                double_sided: glass,
+                // A volume's surface is one side of a closed solid (the pane and each shard
+                // are): not double-sided, as KHR_materials_volume has it.
+                double_sided: false,
             }
         })
         .collect();
@@ -185,7 +187,8 @@ mod tests {
         let ev = edge.volume.unwrap();
         assert!(ev.attenuation_distance < volume.attenuation_distance);
         assert!(ev.attenuation_color[0] < r);
-        assert!(glass.double_sided);
+        // Closed solids: one-sided, as a volume's surface must be.
+        assert!(!glass.double_sided && !edge.double_sided);
         let steel = material("steel").unwrap();
         assert_eq!(steel.metallic, 1.0);
         assert_eq!(steel.alpha_mode, AlphaMode::Opaque);
