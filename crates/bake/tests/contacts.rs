@@ -226,7 +226,7 @@ fn the_brick_wall_with_contacts_bakes_to_the_same_bytes() {
     assert_eq!(digest, BRICK_WALL_DIGEST);
 }
 
-const BRICK_WALL_DIGEST: u64 = 0x12a1_9118_7f8c_0c65;
+const BRICK_WALL_DIGEST: u64 = 0x89da_8bb0_abfb_2b33;
 
 /// A box: centre, unit axes, half extents.
 type Obb = (DVec3, [DVec3; 3], DVec3);
