@@ -294,12 +294,14 @@ mod tests {
     fn the_plotted_pulses_carry_the_impulse_each_body_received() {
         let scene = LoadedScene::open("window").unwrap();
         let sim = simulate(&scene, |_| {}).unwrap();
-        // One entry per body, and the scene's floor as the last node (contacts are on).
+        // One entry per body (the first nodes), then the whole pane shown until it breaks, and
+        // the scene's floor as the last node (contacts are on).
         assert_eq!(
             sim.doc.nodes.last().map(|n| n.name.as_str()),
             Some("ground")
         );
-        assert_eq!(sim.pulses.len() + 1, sim.doc.nodes.len());
+        assert_eq!(sim.doc.nodes[sim.pulses.len()].name, "pane");
+        assert_eq!(sim.pulses.len() + 2, sim.doc.nodes.len());
         let mut shards = 0;
         for (node, pulses) in sim.doc.nodes.iter().zip(&sim.pulses) {
             let Some(pulses) = pulses else { continue };
