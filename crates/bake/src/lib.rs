@@ -38,6 +38,8 @@
 pub mod cli;
 pub mod contacts;
 pub mod error;
+#[cfg(target_os = "linux")]
+pub mod fpmath;
 pub mod glb;
 pub mod hazard;
 pub mod mesh_io;

@@ -272,7 +272,7 @@ fn same_scene_and_seed_give_the_same_bytes() {
     );
 }
 
-const GOLDEN_WINDOW_DIGEST: u64 = 0xa664_1e66_354d_a851;
+const GOLDEN_WINDOW_DIGEST: u64 = 0x3781_c67f_b4de_c7f5;
 
 fn bake_cli(dir: &Path, args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_bake"))

@@ -492,3 +492,25 @@ fn a_running_simulation_can_be_cancelled() {
     h.step();
     let _ = h.get_by_label("Simulate");
 }
+
+/// Simulate in the viewer writes the bytes `bake` writes for the same scene: the default
+/// window untouched (its sliders at the scene's own values) gives the .glb of
+/// `bake --scene window`, to the byte.
+#[test]
+fn simulate_gives_the_bytes_of_the_bake() {
+    let mut s = small_pattern();
+    s.mode = Mode::Blast;
+    let mut h = harness(s);
+    h.step();
+    h.get_by_label("Simulate").click();
+    wait_for(&mut h, "the simulation", |a| {
+        a.blast.animated || !a.errors.is_empty()
+    });
+    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+    let shown = h.state().blast.doc.as_ref().unwrap().to_glb().unwrap();
+    let scene = bake::scene::LoadedScene::open("window").unwrap();
+    let baked = bake::simulate(&scene, &bake::Overrides::default(), |_| {}).unwrap();
+    let written = baked.to_document().to_glb().unwrap();
+    assert_eq!(shown.len(), written.len());
+    assert!(shown == written, "the same bytes");
+}

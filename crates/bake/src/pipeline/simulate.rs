@@ -171,6 +171,9 @@ impl Simulation {
     /// As [`simulate`].
     pub fn new(scene: &LoadedScene, overrides: &Overrides) -> Result<Self, BakeError> {
         scene.check()?;
+        // The platform-independent C maths functions, linked in (see `crate::fpmath`).
+        #[cfg(target_os = "linux")]
+        std::hint::black_box(crate::fpmath::linked());
         let t0 = Instant::now();
         let sim_spec = &scene.scene.simulation;
         let (fps, duration, seed) = settings(scene, overrides)?;

@@ -149,6 +149,10 @@ pub struct ViewportResources {
     /// The first error drawing a model (its id): the view stops drawing that model, says why
     /// once on stderr, and tries again when a new model comes.
     failed: Option<(u64, RenderError)>,
+    /// What the target holds: the model, camera and poses last drawn into it. A frame that
+    /// would draw the same again only blits it (an idle view, or one waiting for a
+    /// simulation, costs egui's pass alone: the browser's software WebGL thanks it).
+    drawn: Option<(u64, OrbitCamera, Arc<Vec<NodeGpu>>)>,
     /// Whether to print the view's rectangle when it changes (`VIEWER_LOG_VIEWPORT`), and the
     /// last one printed (`paint` has shared access only).
     log_viewport: Option<Mutex<Option<[u32; 4]>>>,
@@ -180,6 +184,7 @@ pub fn install(render_state: &egui_wgpu::RenderState, samples: u32) -> Result<()
         target: None,
         scene: None,
         failed: None,
+        drawn: None,
         log_viewport: std::env::var_os("VIEWER_LOG_VIEWPORT").map(|_| Mutex::new(None)),
     };
     render_state
@@ -306,6 +311,7 @@ impl SceneCallback {
     ) -> Result<Vec<wgpu::CommandBuffer>, RenderError> {
         if r.scene.as_ref().is_none_or(|(id, _)| *id != self.model_id) {
             r.scene = None;
+            r.drawn = None;
             r.scene = Some((
                 self.model_id,
                 r.renderer.upload(device, queue, &self.model)?,
@@ -314,6 +320,7 @@ impl SceneCallback {
         let size = [self.size_px[0].max(1), self.size_px[1].max(1)];
         if r.target.as_ref().is_none_or(|(t, _)| t.size() != size) {
             let (renderer, blit) = (&r.renderer, &r.blit);
+            r.drawn = None;
             r.target = Some(checked(device, "sizing the 3D view", || {
                 let target = RenderTarget::new(device, size, renderer.samples());
                 let bind = blit.bind(device, &target);
@@ -323,6 +330,12 @@ impl SceneCallback {
         let (Some((_, scene)), Some((target, _))) = (&r.scene, &r.target) else {
             return Ok(Vec::new());
         };
+        if r.drawn.as_ref().is_some_and(|(id, camera, nodes)| {
+            *id == self.model_id && *camera == self.camera && **nodes == *self.nodes
+        }) {
+            return Ok(Vec::new());
+        }
+        r.drawn = Some((self.model_id, self.camera, self.nodes.clone()));
         checked(device, "drawing the 3D view", || {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("viewer 3D view"),

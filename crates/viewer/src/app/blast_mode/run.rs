@@ -54,13 +54,21 @@ pub struct Runner {
 #[derive(Debug)]
 enum Slices {
     Waiting(Box<LoadedScene>),
-    Running(Box<bake::Simulation>, Box<LoadedScene>, Instant),
+    Running(Box<bake::Simulation>, Box<LoadedScene>, Instant, Stepped),
     Done,
+}
+
+/// How much of a browser simulation was stepping, for the console.
+#[cfg(target_arch = "wasm32")]
+#[derive(Clone, Copy, Debug, Default)]
+struct Stepped {
+    seconds: f64,
+    slices: usize,
 }
 
 /// How long the browser steps the simulation each frame, s: the page draws between slices.
 #[cfg(target_arch = "wasm32")]
-const SLICE: f64 = 0.06;
+const SLICE: f64 = 0.1;
 
 impl Runner {
     /// Starts simulating `scene` (with the bake's default overrides: the scene's own seed,
@@ -165,14 +173,16 @@ impl Runner {
                     let started = Instant::now();
                     match bake::Simulation::new(&scene, &bake::Overrides::default()) {
                         Ok(sim) => {
-                            self.slices = Slices::Running(Box::new(sim), scene, started);
+                            let stepped = Stepped::default();
+                            self.slices = Slices::Running(Box::new(sim), scene, started, stepped);
                             None
                         }
                         Err(e) => Some(Err(e.to_string())),
                     }
                 }
-                Slices::Running(mut sim, scene, started) => {
+                Slices::Running(mut sim, scene, started, mut stepped) => {
                     let slice = Instant::now();
+                    stepped.slices += 1;
                     while slice.elapsed().as_secs_f64() < SLICE {
                         match sim.step() {
                             Ok(Some(p)) => {
@@ -182,12 +192,19 @@ impl Runner {
                             }
                             Ok(None) => {
                                 let seconds = started.elapsed().as_secs_f64();
+                                stepped.seconds += slice.elapsed().as_secs_f64();
+                                crate::web::log(&format!(
+                                    "viewer: simulated in {seconds:.1} s, {:.1} s of it \
+                                     stepping in {} slices between frames",
+                                    stepped.seconds, stepped.slices
+                                ));
                                 return Some(Ok(simulated(sim.finish(), &scene, seconds)));
                             }
                             Err(e) => return Some(Err(e.to_string())),
                         }
                     }
-                    self.slices = Slices::Running(sim, scene, started);
+                    stepped.seconds += slice.elapsed().as_secs_f64();
+                    self.slices = Slices::Running(sim, scene, started, stepped);
                     None
                 }
             }
