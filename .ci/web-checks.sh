@@ -18,8 +18,11 @@ if command -v apt-get >/dev/null && ! command -v chromium >/dev/null; then
   $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends chromium >/dev/null
 fi
 
-step "build the site (crates/viewer/web/build)"
-crates/viewer/web/build
+# .ci/run builds the site in the background before calling this; alone, this builds it.
+if [ ! -f crates/viewer/dist/index.html ]; then
+  step "build the site (crates/viewer/web/build)"
+  crates/viewer/web/build
+fi
 
 step "the native bake of the default window (the bytes the browser must match)"
 target_dir="${CARGO_TARGET_DIR:-target}"
