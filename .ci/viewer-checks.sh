@@ -133,7 +133,8 @@ for backend in vulkan gl; do
   # placeholder passes.
   colours=$(convert "$view" -format "%k" info:)
   spread=$(convert "$view" -colorspace Gray -format "%[fx:standard_deviation]" info:)
-  saturated=$(convert "$view" -colorspace HSL -channel G -separate +channel -threshold 30% \
+  # Saturation over 20 %: the brick wall (lit, about 25-40 %), not the grey floor and sky (3 %).
+  saturated=$(convert "$view" -colorspace HSL -channel G -separate +channel -threshold 20% \
     -format "%[fx:mean]" info:)
   convert -size "$size" "xc:$clear_rgb" "$work/clear.png"
   # compare exits 1 when the images differ, which is the expected outcome here.
