@@ -3,7 +3,7 @@
 # writes the static site, then headless Chromium drives it (crates/viewer/web/test/run.mjs):
 # no console errors, the first frame within 5 s, Fracture mode's pattern changes with the
 # branch-angle slider, Blast mode simulates the default window to the bytes of the native
-# bake within 10 s and its timeline plays. Screenshots of each step are kept in
+# bake (its time printed) and its timeline plays. Screenshots of each step are kept in
 # target/viewer-ci/web/ (CI artifacts).
 set -euo pipefail
 cd "$(dirname "$0")/.."
