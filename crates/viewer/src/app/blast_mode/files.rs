@@ -45,6 +45,17 @@ impl BlastMode {
         Ok(msg)
     }
 
+    /// Plays the animated document `doc` read from the file `name` (no scene behind it, so no
+    /// knobs); returns the status line.
+    fn play(&mut self, doc: Document, name: &str) -> String {
+        self.loaded = None;
+        self.knobs = None;
+        let n = doc.nodes.len();
+        let d = doc.animations[0].times.last().copied().unwrap_or(0.0);
+        self.show(doc, true);
+        format!("playing {name}: {n} nodes, {d:.2} s")
+    }
+
     /// Opens a file dropped on the page from its bytes (the browser gives no path): a scene
     /// (`.toml`; the meshes it names by path cannot be read there) or a glTF (`.glb`/`.gltf`,
     /// embedded buffers only), as [`Self::open_path`].
@@ -78,12 +89,7 @@ impl BlastMode {
                          browser, drop a baked (animated) .glb or a scene (.toml)"
                     ));
                 }
-                self.loaded = None;
-                self.knobs = None;
-                let n = doc.nodes.len();
-                let d = doc.animations[0].times.last().copied().unwrap_or(0.0);
-                self.show(doc, true);
-                format!("playing {name}: {n} nodes, {d:.2} s")
+                self.play(doc, name)
             }
             _ => {
                 return Err(format!(
@@ -120,12 +126,7 @@ impl BlastMode {
                 if doc.animations.is_empty() {
                     self.open_mesh(path)?
                 } else {
-                    self.loaded = None;
-                    self.knobs = None;
-                    let n = doc.nodes.len();
-                    let d = doc.animations[0].times.last().copied().unwrap_or(0.0);
-                    self.show(doc, true);
-                    format!("playing {text}: {n} nodes, {d:.2} s")
+                    self.play(doc, &text)
                 }
             }
             _ => {
